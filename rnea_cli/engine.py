@@ -1,0 +1,136 @@
+"""The Recursive Newton–Euler Algorithm, written as in the textbooks (Craig §6.5, Siciliano §7.5).
+
+Every quantity is expressed in the frame of the body it belongs to, and every array carries a
+leading batch axis of states, so a whole trajectory runs through one pass of the recursion.
+Gravity enters as an upward acceleration of the base (Luh, Walker & Paul's trick), so the torques
+without gravity are the same call with zero gravity.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .joint_kinds import joint_motion
+from .model import Robot
+
+
+def rnea(robot: Robot, q, qd=None, qdd=None, *, gravity=None, loads=None, link_loads=None) -> np.ndarray:
+    """Joint torques (N·m, revolute) and forces (N, prismatic) that produce motion (q, q̇, q̈).
+
+    ``q``, ``qd``, ``qdd``: shape ``(n,)`` for one state or ``(N, n)`` for N states (qd and qdd
+    default to zero). ``gravity``: ``None`` for the robot's own, ``0`` for none, or a 3-vector in
+    base axes. ``loads`` / ``link_loads``: external wrenches ``[fx, fy, fz, mx, my, mz]`` acting on
+    each link at its centre of mass, shape ``(n, 6)`` or ``(N, n, 6)``, written in base axes /
+    in the link's own (DH) frame. Returns an array shaped like ``q``.
+    """
+    q, qd, qdd, single = _states(robot, q, qd, qdd)
+    g = _gravity(robot, gravity)
+    base_loads, own_loads = _loads(robot, loads, q.shape[0]), _loads(robot, link_loads, q.shape[0])
+    tau = _recursion(robot, q, qd, qdd, g, base_loads, own_loads)
+    return tau[0] if single else tau
+
+
+def _recursion(robot, q, qd, qdd, g, base_loads, own_loads) -> np.ndarray:
+    N = q.shape[0]
+    w = np.zeros((N, 3))  # angular velocity of the parent body, its own axes
+    dw = np.zeros((N, 3))  # angular acceleration
+    a = np.broadcast_to(-g, (N, 3))  # linear acceleration of the body origin: the base "accelerates up"
+    base_from_body = np.broadcast_to(np.eye(3), (N, 3, 3))
+    links, forces, moments = [], [], []
+
+    # Forward pass: velocities and accelerations, base to tip.
+    for i, joint in enumerate(robot.joints):
+        motion_rot, motion_shift = joint_motion(joint.kind, q[:, i])
+        E = joint.rotation @ motion_rot  # parent ← body
+        p = joint.translation + motion_shift @ joint.rotation.T  # body origin in parent axes
+        s_ang, s_lin = np.asarray(joint.kind.angular), np.asarray(joint.kind.linear)
+        w_in = _to_child(E, w)
+        a = _to_child(E, a + np.cross(dw, p) + np.cross(w, np.cross(w, p)))
+        w_new = w_in + s_ang * qd[:, i, None]
+        dw = _to_child(E, dw) + np.cross(w_in, s_ang * qd[:, i, None]) + s_ang * qdd[:, i, None]
+        a = a + 2 * np.cross(w_new, s_lin * qd[:, i, None]) + s_lin * qdd[:, i, None]
+        w = w_new
+        base_from_body = base_from_body @ E
+
+        # Body forces: Newton and Euler at the centre of mass, less the external loads.
+        c, inertia = joint.com, joint.inertia
+        a_com = a + np.cross(dw, c) + np.cross(w, np.cross(w, c))
+        f_ext, n_ext = _external(joint, base_from_body, base_loads, own_loads, i)
+        forces.append(joint.mass * a_com - f_ext)
+        moments.append(dw @ inertia.T + np.cross(w, w @ inertia.T) - n_ext)
+        links.append((E, p))
+
+    # Backward pass: wrenches transmitted through the joints, tip to base.
+    tau = np.empty((N, robot.n))
+    f_child = np.zeros((N, 3))
+    n_child = np.zeros((N, 3))
+    E_child = p_child = None
+    for i in reversed(range(robot.n)):
+        joint = robot.joints[i]
+        f_from_child = _to_parent(E_child, f_child) if E_child is not None else f_child
+        n_from_child = _to_parent(E_child, n_child) if E_child is not None else n_child
+        f = forces[i] + f_from_child
+        n = moments[i] + n_from_child + np.cross(joint.com, forces[i])
+        if p_child is not None:
+            n = n + np.cross(p_child, f_from_child)
+        tau[:, i] = f @ np.asarray(joint.kind.linear) + n @ np.asarray(joint.kind.angular)
+        f_child, n_child = f, n
+        E_child, p_child = links[i]
+    return tau
+
+
+def _to_child(E: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Coordinates in the parent frame → child frame: Eᵀ v, batched."""
+    return np.einsum("nji,nj->ni", E, v)
+
+
+def _to_parent(E: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return np.einsum("nij,nj->ni", E, v)
+
+
+def _external(joint, base_from_body, base_loads, own_loads, i):
+    """External force and moment on link i at its CoM, in body axes."""
+    wrench = np.zeros((base_from_body.shape[0], 6))
+    if base_loads is not None:
+        wrench[:, :3] += _to_child(base_from_body, base_loads[:, i, :3])
+        wrench[:, 3:] += _to_child(base_from_body, base_loads[:, i, 3:])
+    if own_loads is not None:
+        wrench += own_loads[:, i] @ np.kron(np.eye(2), joint.link_rotation).T
+    return wrench[:, :3], wrench[:, 3:]
+
+
+def _states(robot: Robot, q, qd, qdd):
+    q = np.asarray(q, dtype=float)
+    if q.ndim not in (1, 2) or q.shape[-1] != robot.n:
+        raise ValueError(f"q must have shape ({robot.n},) or (N, {robot.n}); got {q.shape}")
+    single = q.ndim == 1
+    q = np.atleast_2d(q)
+    out = [q]
+    for label, value in (("qd", qd), ("qdd", qdd)):
+        value = np.zeros_like(q) if value is None else np.atleast_2d(np.asarray(value, dtype=float))
+        if value.shape != q.shape:
+            raise ValueError(f"{label} must have the shape of q, {q.shape}; got {value.shape}")
+        out.append(value)
+    return (*out, single)
+
+
+def _gravity(robot: Robot, gravity) -> np.ndarray:
+    if gravity is None:
+        return robot.gravity
+    g = np.asarray(gravity, dtype=float)
+    if g.ndim == 0:
+        if g != 0:
+            raise ValueError("gravity must be None, 0 or a 3-vector")
+        return np.zeros(3)
+    if g.shape != (3,):
+        raise ValueError(f"gravity must be a 3-vector; got shape {g.shape}")
+    return g
+
+
+def _loads(robot: Robot, loads, N: int):
+    if loads is None:
+        return None
+    loads = np.asarray(loads, dtype=float)
+    if loads.shape not in ((robot.n, 6), (N, robot.n, 6)):
+        raise ValueError(f"loads must have shape ({robot.n}, 6) or ({N}, {robot.n}, 6); got {loads.shape}")
+    return np.broadcast_to(loads, (N, robot.n, 6))

@@ -1,0 +1,76 @@
+"""Rich rendering of results for people at a terminal."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from rich.console import Console
+from rich.table import Table
+from rich.text import Text
+
+from .model import Robot
+from .solve import StateResult
+
+TABLE_DIGITS = 4
+
+
+def _vector(values, digits: int) -> str:
+    return "[" + ", ".join(f"{v:.{digits}f}" for v in values) + "]"
+
+
+def _number(value: float, digits: int) -> str:
+    text = f"{value:.{digits}f}"
+    return text[1:] if text.startswith("-") and float(text) == 0 else text  # no "-0.0000"
+
+
+def torque_tables(console: Console, robot: Robot, results: list[StateResult], digits: int | None) -> None:
+    digits = TABLE_DIGITS if digits is None else digits
+    g = robot.gravity
+    console.print(Text(f"{robot.name}", style="bold"), Text(f"  gravity {_vector(g, 3)} m/s²", style="dim"))
+    for result in results:
+        state = result.state
+        console.print()
+        console.print(Text(f"State {state.name}", style="bold cyan"))
+        for label, values in (("q", state.q), ("q̇", state.qd), ("q̈", state.qdd)):
+            console.print(f"  {label} = {_vector(values, digits)}")
+        if state.loads is not None or state.link_loads is not None:
+            console.print("  external loads applied (see the spec)")
+        table = Table(show_edge=True, header_style="bold")
+        table.add_column("joint")
+        table.add_column("type")
+        table.add_column("unit")
+        for heading in ("τ without gravity", "τ with gravity", "gravity share"):
+            table.add_column(heading, justify="right")
+        for i, joint in enumerate(robot.joints):
+            share = result.gravity[i] - result.no_gravity[i]
+            table.add_row(
+                joint.name,
+                joint.kind.name,
+                joint.kind.effort_unit,
+                *(_number(v, digits) for v in (result.no_gravity[i], result.gravity[i], share)),
+            )
+        console.print(table)
+
+
+def chain_summary(console: Console, spec_path: str, spec) -> None:
+    robot = spec.robot
+    console.print(Text(robot.name, style="bold"))
+    if robot.source:
+        console.print(Text(f"source: {robot.source}", style="dim"))
+    console.print(f"convention: {robot.convention} DH    gravity: {_vector(robot.gravity, 3)} m/s²")
+    table = Table(header_style="bold", caption="lengths in m (CoM in the link frame), angles in degrees, mass in kg")
+    for heading in ("#", "joint", "type", "a", "α", "d", "θ", "mass", "CoM"):
+        table.add_column(heading, justify="left" if heading in ("joint", "type", "CoM") else "right")
+    for i, (joint, row) in enumerate(zip(robot.joints, robot.dh), start=1):
+        com_link = joint.link_rotation.T @ (joint.com - joint.link_translation)
+        table.add_row(
+            str(i), joint.name, joint.kind.name,
+            f"{row.a:g}", f"{math.degrees(row.alpha):g}", f"{row.d:g}", f"{math.degrees(row.theta):g}",
+            f"{joint.mass:g}", ", ".join(f"{c:g}" for c in np.round(com_link, 12) + 0.0),
+        )
+    console.print(table)
+    names = ", ".join(s.name for s in spec.states) or "none"
+    console.print(f"states: {len(spec.states)} ({names})")
+    console.print(Text(f"OK: {spec_path} is a valid spec with {robot.n} joints", style="green"))

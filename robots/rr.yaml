@@ -1,0 +1,32 @@
+# Exercise 2 of the course "Robot Dynamics and Control" (Università di Genova), assignment 2:
+# a planar RR arm moving in the vertical x-y plane, gravity along -y.
+name: RR planar arm (exercise 2)
+source: >-
+  Robot Dynamics and Control, assignment 2, exercise 2 (Università degli Studi di Genova, 2022):
+  link lengths, masses, CoM positions and inertias as given in the exercise text.
+convention: standard
+gravity: [0, -9.81, 0]
+joints:
+  # Standard DH: link frame i sits at the far end of link i, x_i along the link, z_i normal to the
+  # plane; so the CoM, half-way back along the link, is at -l/2 on x_i.
+  - name: j1
+    type: revolute
+    a: 1.0
+    mass: 22
+    com: [-0.5, 0, 0]
+    inertia: [0, 0, 0.4]       # planar link: only the moment about the joint axis is given
+  - name: j2
+    type: revolute
+    a: 0.8
+    mass: 19
+    com: [-0.4, 0, 0]
+    inertia: [0, 0, 0.3]
+states:
+  - name: "2.1"
+    q: [pi/9, 2*pi/9]
+    qd: [0.2, 0.15]
+    qdd: [0.1, 0.085]
+  - name: "2.2"
+    q: [pi/2, pi/4]
+    qd: [-0.8, 0.35]
+    qdd: [-0.4, 0.1]
