@@ -177,8 +177,9 @@ def _describe(error: dict) -> str:
 
 def _first_error(exc: ValidationError, doc: Document) -> SpecError:
     def position(error):
+        # An unknown key usually explains a missing one (a typo), so it is reported first.
         loc = doc.where(error["loc"], key=error["type"] == "extra_forbidden")
-        return (loc.line or 0, loc.column or 0)
+        return (error["type"] == "missing", loc.line or 0, loc.column or 0)
 
     errors = sorted(exc.errors(include_url=False), key=position)
     error = errors[0]

@@ -66,9 +66,10 @@ class _Walker:
     def value(self, node: yaml.Node, path: Path_) -> object:
         self.count += 1
         if self.count > MAX_NODES:
-            raise self.doc.error(path, f"document expands to more than {MAX_NODES} values (an alias bomb?)")
+            where = Location(self.doc.file, *_mark(node))
+            raise SpecError(where, f"the document expands to more than {MAX_NODES} values through aliases (an alias bomb?)")
         if len(path) > MAX_DEPTH:
-            raise self.doc.error(path, f"nested deeper than {MAX_DEPTH} levels")
+            raise SpecError(Location(self.doc.file, *_mark(node)), f"nested deeper than {MAX_DEPTH} levels")
         self.doc.values.setdefault(path, _mark(node))
         if isinstance(node, yaml.MappingNode):
             return self.mapping(node, path)
