@@ -35,3 +35,9 @@ StrictOpt = Annotated[
 StateOpt = Annotated[
     Optional[list[str]], typer.Option("--state", "-s", help="Evaluate only this state (repeatable).")
 ]
+AbsOpt = Annotated[
+    Optional[float], typer.Option("--abs", min=0, help="Absolute tolerance (overrides the spec's).", show_default=False)
+]
+RelOpt = Annotated[
+    Optional[float], typer.Option("--rel", min=0, help="Relative tolerance (overrides the spec's).", show_default=False)
+]

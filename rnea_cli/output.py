@@ -88,3 +88,51 @@ def write_atomic(path: str | Path, text: str) -> None:
         if isinstance(exc, OSError):
             raise SpecError(Location(str(path)), f"cannot write: {exc.strerror}") from None
         raise
+
+
+CHECK_COLUMNS = ("file", "state", "joint", "column", "expected", "got", "difference", "allowed", "passed")
+
+
+def _check_records(report) -> list[dict]:
+    return [
+        {
+            "file": report.file, "state": c.state, "joint": c.joint, "column": c.column,
+            "expected": c.expected, "got": c.got, "difference": c.difference, "allowed": c.allowed,
+            "passed": c.passed,
+        }
+        for c in report.checks
+    ]
+
+
+def check_csv(reports) -> str:
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=CHECK_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for report in reports:
+        writer.writerows(_check_records(report))
+    return buffer.getvalue()
+
+
+def check_json(reports, errors: list[tuple[str, str]]) -> str:
+    document = {
+        "files": [
+            {
+                "file": r.file,
+                "robot": r.robot,
+                "passed": r.passed,
+                "checks": [{k: v for k, v in rec.items() if k != "file"} for rec in _check_records(r)],
+                "problems": r.problems,
+                "unchecked": r.unchecked,
+            }
+            for r in reports
+        ],
+        "errors": [{"file": file, "message": message} for file, message in errors],
+        "summary": {
+            "files": len(reports) + len(errors),
+            "passed": sum(r.passed for r in reports),
+            "failed": sum(not r.passed for r in reports),
+            "bad_input": len(errors),
+            "unchecked": sum(len(r.unchecked) for r in reports),
+        },
+    }
+    return json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n"

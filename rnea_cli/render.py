@@ -28,11 +28,11 @@ def _number(value: float, digits: int) -> str:
 def torque_tables(console: Console, robot: Robot, results: list[StateResult], digits: int | None) -> None:
     digits = TABLE_DIGITS if digits is None else digits
     g = robot.gravity
-    console.print(Text(f"{robot.name}", style="bold"), Text(f"  gravity {_vector(g, 3)} m/s²", style="dim"))
+    console.print(Text(f"{robot.name}", style="bold"), Text(f"  gravity {_vector(g, 3)} m/s²", style="dim"), soft_wrap=True)
     for result in results:
         state = result.state
         console.print()
-        console.print(Text(f"State {state.name}", style="bold cyan"))
+        console.print(Text(f"State {state.name}", style="bold cyan"), soft_wrap=True)
         for label, values in (("q", state.q), ("q̇", state.qd), ("q̈", state.qdd)):
             console.print(f"  {label} = {_vector(values, digits)}")
         if state.loads is not None or state.link_loads is not None:
@@ -56,9 +56,9 @@ def torque_tables(console: Console, robot: Robot, results: list[StateResult], di
 
 def chain_summary(console: Console, spec_path: str, spec) -> None:
     robot = spec.robot
-    console.print(Text(robot.name, style="bold"))
+    console.print(Text(robot.name, style="bold"), soft_wrap=True)
     if robot.source:
-        console.print(Text(f"source: {robot.source}", style="dim"))
+        console.print(Text(f"source: {robot.source}", style="dim"), soft_wrap=True)
     console.print(f"convention: {robot.convention} DH    gravity: {_vector(robot.gravity, 3)} m/s²")
     table = Table(header_style="bold", caption="lengths in m (CoM in the link frame), angles in degrees, mass in kg")
     for heading in ("#", "joint", "type", "a", "α", "d", "θ", "mass", "CoM"):
@@ -73,4 +73,46 @@ def chain_summary(console: Console, spec_path: str, spec) -> None:
     console.print(table)
     names = ", ".join(s.name for s in spec.states) or "none"
     console.print(f"states: {len(spec.states)} ({names})")
-    console.print(Text(f"OK: {spec_path} is a valid spec with {robot.n} joints", style="green"))
+    console.print(Text(f"OK: {spec_path} is a valid spec with {robot.n} joints", style="green"), soft_wrap=True)
+
+
+def check_report(console: Console, report) -> None:
+    """One line per file; for a failing file, a table of what moved and the stale expectations."""
+    values = len(report.checks)
+    states = len({c.state for c in report.checks})
+    if report.passed and not report.checks:
+        console.print(Text(f"UNCHECKED {report.file}: no expected values", style="yellow"), soft_wrap=True)
+    elif report.passed:
+        noun = "state" if states == 1 else "states"
+        console.print(Text(f"PASS {report.file}: {values} values in {states} {noun} within tolerance", style="green"), soft_wrap=True)
+    else:
+        failures = report.failures
+        what = f"{len(failures)} of {values} values outside tolerance" if failures else "expectations do not match the model"
+        console.print(Text(f"FAIL {report.file}: {what}", style="bold red"), soft_wrap=True)
+    if report.failures:
+        table = Table(header_style="bold")
+        for heading in ("state", "joint", "column", "expected", "got", "difference", "tolerance"):
+            table.add_column(heading, justify="left" if heading in ("state", "joint", "column") else "right")
+        for c in report.failures:
+            table.add_row(
+                c.state, c.joint, c.column, f"{c.expected:.10g}", f"{c.got:.10g}",
+                Text(f"{c.difference:+.3e}", style="red"), f"{c.allowed:.3e}",
+            )
+        console.print(table)
+    for problem in report.problems:
+        console.print(Text(f"  {problem}", style="red"), soft_wrap=True)
+    if report.unchecked:
+        style = "red" if report.require_all else "yellow"
+        label = "unchecked (--require-all)" if report.require_all else "unchecked"
+        console.print(Text(f"  {label}: {', '.join(report.unchecked)}", style=style), soft_wrap=True)
+
+
+def check_summary(console: Console, reports, errors) -> None:
+    passed = sum(r.passed for r in reports)
+    unchecked = sum(len(r.unchecked) for r in reports)
+    files = len(reports) + len(errors)
+    line = f"{files} file{'s' if files != 1 else ''}: {passed} passed, {len(reports) - passed} failed, {len(errors)} bad input"
+    if unchecked:
+        line += f"; {unchecked} state{'s' if unchecked != 1 else ''} unchecked"
+    style = "green" if passed == len(reports) and not errors else "bold red"
+    console.print(Text(line, style=style), soft_wrap=True)

@@ -106,12 +106,27 @@ class LoadSpec(_Strict):
     frame: Literal["base", "link"] = "base"
 
 
+NonNegative = Annotated[float, BeforeValidator(_scalar), AfterValidator(_non_negative)]
+
+
+class ToleranceSpec(_Strict):
+    abs: NonNegative | None = None
+    rel: NonNegative | None = None
+
+
+class ExpectSpec(_Strict):
+    no_gravity: Vector | None = None
+    gravity: Vector | None = None
+    tolerance: ToleranceSpec | None = None
+
+
 class StateSpec(_Strict):
     name: StrictStr | None = None
     q: Vector
     qd: Vector | None = None
     qdd: Vector | None = None
     loads: list[LoadSpec] = []
+    expect: ExpectSpec | None = None
 
 
 class JointSpec(_Strict):
@@ -134,10 +149,19 @@ class RobotSpec(_Strict):
     gravity: Vec3 = list(DEFAULT_GRAVITY)
     joints: Annotated[list[JointSpec], Field(min_length=1, max_length=MAX_JOINTS)]
     states: Annotated[list[StateSpec], Field(max_length=MAX_STATES)] = []
+    tolerance: ToleranceSpec | None = None  # for `rnea check`, every state of the file
 
 
 # Which model a mapping at a path belongs to (list indices dropped), for "did you mean" hints.
-_MODEL_AT = {(): RobotSpec, ("joints",): JointSpec, ("states",): StateSpec, ("states", "loads"): LoadSpec}
+_MODEL_AT = {
+    (): RobotSpec,
+    ("joints",): JointSpec,
+    ("states",): StateSpec,
+    ("states", "loads"): LoadSpec,
+    ("states", "expect"): ExpectSpec,
+    ("states", "expect", "tolerance"): ToleranceSpec,
+    ("tolerance",): ToleranceSpec,
+}
 
 
 def _keys_of(model: type[BaseModel]) -> list[str]:
@@ -191,6 +215,29 @@ def _first_error(exc: ValidationError, doc: Document) -> SpecError:
 
 # --- from spec to model -------------------------------------------------------------------------
 
+@dataclass(frozen=True)
+class Tolerance:
+    """|got − expected| ≤ abs + rel·|expected| (numpy.isclose); None means "not set here"."""
+
+    abs: float | None = None
+    rel: float | None = None
+
+    def over(self, fallback: "Tolerance") -> "Tolerance":
+        """This tolerance, with what it leaves unset taken from ``fallback``."""
+        return Tolerance(
+            fallback.abs if self.abs is None else self.abs, fallback.rel if self.rel is None else self.rel
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Expectation:
+    """Expected torques of one state (for `rnea check`), each (n,) or None when not given."""
+
+    no_gravity: np.ndarray | None
+    gravity: np.ndarray | None
+    tolerance: Tolerance
+
+
 @dataclass(frozen=True, eq=False)
 class State:
     """One joint state to evaluate, with the external loads acting on the links."""
@@ -201,6 +248,7 @@ class State:
     qdd: np.ndarray
     loads: np.ndarray | None = None  # (n, 6) base axes
     link_loads: np.ndarray | None = None  # (n, 6) link axes
+    expect: Expectation | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -211,6 +259,7 @@ class Spec:
     states: tuple[State, ...]
     warnings: tuple[SpecWarning, ...]
     document: Document
+    tolerance: Tolerance = Tolerance()  # the file's own, for `rnea check`
 
 
 def parse_spec(text: str, file: str = "<spec>", *, strict: bool = False) -> Spec:
@@ -225,7 +274,11 @@ def parse_spec(text: str, file: str = "<spec>", *, strict: bool = False) -> Spec
     robot = _build_robot(spec, doc, Path(file).stem, found, strict)
     states = tuple(_build_state(spec.states[i], i, robot, doc) for i in range(len(spec.states)))
     _unique([s.name for s in states], "states", doc)
-    return Spec(robot, states, tuple(found), doc)
+    return Spec(robot, states, tuple(found), doc, _tolerance(spec.tolerance))
+
+
+def _tolerance(ts: ToleranceSpec | None) -> Tolerance:
+    return Tolerance() if ts is None else Tolerance(ts.abs, ts.rel)
 
 
 def load_spec(path: str | Path, *, strict: bool = False) -> Spec:
@@ -289,11 +342,7 @@ def _build_state(ss: StateSpec, index: int, robot: Robot, doc: Document) -> Stat
     vectors = {}
     for key in ("q", "qd", "qdd"):
         values = getattr(ss, key)
-        if values is None:
-            values = [0.0] * n
-        elif len(values) != n:
-            raise doc.error(where + (key,), f"has {len(values)} values; the robot has {n} joints ({', '.join(robot.joint_names)})")
-        vectors[key] = frozen_array(values)
+        vectors[key] = frozen_array([0.0] * n if values is None else _per_joint(values, where + (key,), robot, doc))
     tables = {"base": np.zeros((n, 6)), "link": np.zeros((n, 6))}
     for k, load in enumerate(ss.loads):
         if load.link not in robot.joint_names:
@@ -301,6 +350,7 @@ def _build_state(ss: StateSpec, index: int, robot: Robot, doc: Document) -> Stat
             raise doc.error(where + ("loads", k, "link"), f"no joint named {load.link!r} ({_suggest(load.link, names)}allowed: {', '.join(names)})")
         tables[load.frame][robot.index(load.link)] += np.r_[load.force, load.moment]
     return State(
+        expect=_expectation(ss.expect, where + ("expect",), robot, doc),
         name=ss.name if ss.name is not None else str(index + 1),
         q=vectors["q"],
         qd=vectors["qd"],
@@ -308,3 +358,21 @@ def _build_state(ss: StateSpec, index: int, robot: Robot, doc: Document) -> Stat
         loads=frozen_array(tables["base"]) if ss.loads and tables["base"].any() else None,
         link_loads=frozen_array(tables["link"]) if ss.loads and tables["link"].any() else None,
     )
+
+
+def _per_joint(values: list[float], path: tuple, robot: Robot, doc: Document) -> list[float]:
+    if len(values) != robot.n:
+        raise doc.error(path, f"has {len(values)} values; the robot has {robot.n} joints ({', '.join(robot.joint_names)})")
+    return values
+
+
+def _expectation(es: ExpectSpec | None, path: tuple, robot: Robot, doc: Document) -> Expectation | None:
+    if es is None:
+        return None
+    if es.no_gravity is None and es.gravity is None:
+        raise doc.error(path, "gives no expected values (allowed: no_gravity, gravity, or both, one value per joint)")
+    columns = {
+        key: None if getattr(es, key) is None else frozen_array(_per_joint(getattr(es, key), path + (key,), robot, doc))
+        for key in ("no_gravity", "gravity")
+    }
+    return Expectation(tolerance=_tolerance(es.tolerance), **columns)

@@ -28,7 +28,13 @@ states:
     q: [pi/9, 0.2]
     qd: [0.08, 0.03]
     qdd: [0.1, 0.01]
+    expect:   # Pinocchio 4.1 on a model built from these DH rows, and the closed-form Lagrange model of the RP arm (see tests/test_pinocchio.py, tests/test_closed_form.py)
+      no_gravity: [1.21856, 0.013919999999999995]
+      gravity: [113.68285224089908, 20.145225636148854]
   - name: "3.2"
     q: [2*pi/3, 0.6]
     qd: [-0.4, -0.08]
     qdd: [-0.1, -0.01]
+    expect:   # Pinocchio 4.1 on a model built from these DH rows, and the closed-form Lagrange model of the RP arm (see tests/test_pinocchio.py, tests/test_closed_form.py)
+      no_gravity: [-1.2416000000000005, -1.5960000000000005]
+      gravity: [-72.85459999999996, 49.37825526675206]

@@ -26,7 +26,13 @@ states:
     q: [pi/9, 2*pi/9]
     qd: [0.2, 0.15]
     qdd: [0.1, 0.085]
+    expect:   # Pinocchio 4.1 on a model built from these DH rows, and the closed-form Lagrange model of the 2R arm (see tests/test_pinocchio.py, tests/test_closed_form.py)
+      no_gravity: [4.364124432522246, 1.3955012101151312]
+      gravity: [318.1936627298151, 38.67350121011514]
   - name: "2.2"
     q: [pi/2, pi/4]
     qd: [-0.8, 0.35]
     qdd: [-0.4, 0.1]
+    expect:   # Pinocchio 4.1 on a model built from these DH rows, and the closed-form Lagrange model of the 2R arm (see tests/test_pinocchio.py, tests/test_closed_form.py)
+      no_gravity: [-12.372678028467167, 0.28776276888426255]
+      gravity: [-65.09173120661137, -52.43129040925997]

@@ -33,3 +33,6 @@ states:
     q: [pi/9, 2*pi/9, pi/18]
     qd: [0.2, 0.15, -0.2]
     qdd: [0.1, 0.085, 0]
+    expect:   # Pinocchio 4.1 on a model built from these DH rows (see tests/test_pinocchio.py)
+      no_gravity: [5.112778104224055, 1.371227809401892, 0.15322629861109802]
+      gravity: [5.112778104224055, 104.18293021654193, 6.774260072187296]

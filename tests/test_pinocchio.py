@@ -409,3 +409,8 @@ def test_course_robots_match_pinocchio(name):
                                  loads=state.loads, link_loads=state.link_loads)
             ref = pin_torques(pr, q, qd, qdd, g_pin, state.loads, state.link_loads)
             assert rel_err(ours, ref) <= RTOL, f"{name} state {state.name} gravity={g_ours}\n ours={ours}\n pin ={ref}"
+
+        # The spec's expect: block (what `rnea check robots/*.yaml` guards) must be Pinocchio's values.
+        for column, g_pin in (("no_gravity", np.zeros(3)), ("gravity", gravity)):
+            ref = pin_torques(pr, q, qd, qdd, g_pin, state.loads, state.link_loads)
+            assert rel_err(np.array(raw_state["expect"][column], dtype=float), ref) <= RTOL, (name, state.name, column)

@@ -49,7 +49,7 @@ CASES = {
     "unknown top key": (
         GOOD + "gravty: [0, 0, -9.81]\n",
         "13:1: gravty: unknown key 'gravty' (did you mean 'gravity'? allowed: schema, name, source, convention, "
-        "gravity, joints, states)",
+        "gravity, joints, states, tolerance)",
     ),
     "duplicate key": (edit("    mass: 2\n", "    mass: 2\n    mass: 3\n"), "8:5: joints[0].mass: duplicate key 'mass' (first given at line 7)"),
     "unknown joint type": (
