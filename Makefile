@@ -4,13 +4,18 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test clean
+.PHONY: run test check clean
 
 run: $(STAMP)
 	$(BIN)/rnea solve robots/rrr.yaml
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
+
+# Guard the robot models: every expect: block in robots/ must still hold (JUnit report for CI).
+check: $(STAMP)
+	mkdir -p build
+	$(BIN)/rnea check robots/*.yaml --junit build/junit-robots.xml
 
 # Reinstall when the project's dependencies change.
 $(STAMP): pyproject.toml

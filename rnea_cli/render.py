@@ -38,11 +38,10 @@ def torque_tables(console: Console, robot: Robot, results: list[StateResult], di
         if state.loads is not None or state.link_loads is not None:
             console.print("  external loads applied (see the spec)")
         table = Table(show_edge=True, header_style="bold")
-        table.add_column("joint")
-        table.add_column("type")
-        table.add_column("unit")
+        for heading in ("joint", "type", "unit"):
+            table.add_column(heading, overflow="fold")
         for heading in ("τ without gravity", "τ with gravity", "gravity share"):
-            table.add_column(heading, justify="right")
+            table.add_column(heading, justify="right", overflow="fold")  # fold, never cut a number
         for i, joint in enumerate(robot.joints):
             share = result.gravity[i] - result.no_gravity[i]
             table.add_row(
@@ -90,13 +89,14 @@ def check_report(console: Console, report) -> None:
         what = f"{len(failures)} of {values} values outside tolerance" if failures else "expectations do not match the model"
         console.print(Text(f"FAIL {report.file}: {what}", style="bold red"), soft_wrap=True)
     if report.failures:
-        table = Table(header_style="bold")
+        table = Table(header_style="bold", show_edge=False)  # fits 80 columns
         for heading in ("state", "joint", "column", "expected", "got", "difference", "tolerance"):
-            table.add_column(heading, justify="left" if heading in ("state", "joint", "column") else "right")
+            justify = "left" if heading in ("state", "joint", "column") else "right"
+            table.add_column(heading, justify=justify, overflow="fold", min_width=len(heading))  # never cut a number
         for c in report.failures:
             table.add_row(
-                c.state, c.joint, c.column, f"{c.expected:.10g}", f"{c.got:.10g}",
-                Text(f"{c.difference:+.3e}", style="red"), f"{c.allowed:.3e}",
+                c.state, c.joint, c.column, f"{c.expected:.9g}", f"{c.got:.9g}",
+                Text(f"{c.difference:+.2e}", style="red"), f"{c.allowed:.2e}",
             )
         console.print(table)
     for problem in report.problems:

@@ -60,9 +60,9 @@ def test_a_nudged_value_fails_with_its_row(tmp_path):
     assert result.exit_code == 1
     lines = result.stdout.splitlines()
     assert lines[0] == f"FAIL {path}: 1 of 6 values outside tolerance"
-    row = next(line for line in lines if line.startswith("│ 4.1"))
-    assert [c.strip() for c in row.strip("│").split("│")] == [
-        "4.1", "j2", "gravity", "104.1929302", "104.1829302", "-1.000e-02", f"{1e-6 + 1e-6 * 104.19293021654193:.3e}",
+    row = next(line for line in lines if line.startswith(" 4.1"))
+    assert [c.strip() for c in row.split("│")] == [
+        "4.1", "j2", "gravity", "104.19293", "104.18293", "-1.00e-02", f"{1e-6 + 1e-6 * 104.19293021654193:.2e}",
     ]
     assert lines[-1] == "1 file: 0 passed, 1 failed, 0 bad input"
 
