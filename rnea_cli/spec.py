@@ -1,29 +1,25 @@
 """The robot spec (YAML, schema version 1): validated once at the boundary, then turned into a model.
 
-pydantic checks the document's shape and types strictly (a boolean is not a number, a number is
-not a name); our own validators parse scalar expressions and inertias; every failure is reported
-as one ``FILE:LINE:COL: field: problem (what is allowed)`` line via :class:`SpecError`.
+The schema below checks the document's shape and types strictly (a boolean is not a number, a
+number is not a name), parses scalar expressions and inertias, and every failure is reported as one
+``FILE:LINE:COL: field: problem (what is allowed)`` line via :class:`SpecError`.
 """
 
 from __future__ import annotations
 
-import difflib
-import math
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Any
 
 import numpy as np
-from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, StrictStr, ValidationError
 
 from . import dh
 from .errors import SpecError, SpecWarning, shorten
-from .expr import ALLOWED as EXPRESSION_ALLOWED
-from .expr import ExpressionError, parse_scalar
 from .inertia import inertia_matrix, inertia_problem, triangle_violation
 from .joint_kinds import KINDS
 from .model import DHRow, Joint, Robot, frozen_array
+from .schema import Invalid, Key, choice, list_of, non_negative, record, scalar, suggest, text, vector
 from .yaml_source import Document, dotted, parse_yaml, read_text
 
 DEFAULT_GRAVITY = (0.0, 0.0, -9.81)
@@ -31,186 +27,61 @@ MAX_JOINTS = 200
 MAX_STATES = 100_000
 
 
-# --- field types -------------------------------------------------------------------------------
-
-def _scalar(value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise ValueError(f"expected {EXPRESSION_ALLOWED}; got {shorten(value)}")
-    if isinstance(value, str):
-        try:
-            return parse_scalar(value)
-        except ExpressionError as exc:
-            raise ValueError(f"bad expression {shorten(value)}: {exc} (allowed: {EXPRESSION_ALLOWED})") from None
-    if not math.isfinite(value):
-        raise ValueError(f"must be a finite number; got {value}")
-    return float(value)
-
-
-def _length(n: int):
-    def check(values: list[float]) -> list[float]:
-        if len(values) != n:
-            raise ValueError(f"must have {n} values; got {len(values)}")
-        return values
-
-    return check
-
-
-def _non_negative(value: float) -> float:
-    if value < 0:
-        raise ValueError(f"must be >= 0; got {value}")
-    return value
-
-
-def _inertia(value: Any) -> tuple:
+def _inertia(value: Any, path: tuple) -> np.ndarray:
     allowed = "[Ixx, Iyy, Izz], [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] or a 3×3 matrix of numbers, kg·m²"
     if not isinstance(value, list) or len(value) not in (3, 6):
-        raise ValueError(f"expected {allowed}; got {shorten(value)}")
+        raise Invalid(path, f"expected {allowed}; got {shorten(value)}")
     nested = [isinstance(item, list) for item in value]
     if any(nested):
         if len(value) != 3 or not all(nested) or any(len(row) != 3 for row in value):
-            raise ValueError(f"a matrix inertia must be 3 rows of 3 numbers; got {shorten(value)}")
-        rows = [[_element(x, f"[{r}][{c}]") for c, x in enumerate(row)] for r, row in enumerate(value)]
-        matrix = inertia_matrix(rows)
+            raise Invalid(path, f"a matrix inertia must be 3 rows of 3 numbers; got {shorten(value)}")
+        matrix = inertia_matrix([[scalar(x, path + (r, c)) for c, x in enumerate(row)] for r, row in enumerate(value)])
     else:
-        matrix = inertia_matrix([_element(x, f"[{i}]") for i, x in enumerate(value)])
+        matrix = inertia_matrix([scalar(x, path + (i,)) for i, x in enumerate(value)])
     problem = inertia_problem(matrix)
     if problem:
-        raise ValueError(f"{problem}; expected a symmetric positive semi-definite tensor about the CoM")
-    return tuple(map(tuple, matrix))
+        raise Invalid(path, f"{problem}; expected a symmetric positive semi-definite tensor about the CoM")
+    return matrix
 
 
-def _element(value: Any, where: str) -> float:
-    try:
-        return _scalar(value)
-    except ValueError as exc:
-        raise ValueError(f"element {where}: {exc}") from None
-
-
-Scalar = Annotated[float, BeforeValidator(_scalar)]
-Vector = list[Scalar]
-Vec3 = Annotated[list[Scalar], AfterValidator(_length(3))]
-Mass = Annotated[float, BeforeValidator(_scalar), AfterValidator(_non_negative)]
-Inertia = Annotated[tuple, BeforeValidator(_inertia)]
-
-
-# --- the schema ----------------------------------------------------------------------------------
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True, populate_by_name=False)
-
-
-class LoadSpec(_Strict):
-    link: StrictStr
-    force: Vec3 = [0.0, 0.0, 0.0]
-    moment: Vec3 = [0.0, 0.0, 0.0]
-    frame: Literal["base", "link"] = "base"
-
-
-NonNegative = Annotated[float, BeforeValidator(_scalar), AfterValidator(_non_negative)]
-
-
-class ToleranceSpec(_Strict):
-    abs: NonNegative | None = None
-    rel: NonNegative | None = None
-
-
-class ExpectSpec(_Strict):
-    no_gravity: Vector | None = None
-    gravity: Vector | None = None
-    tolerance: ToleranceSpec | None = None
-
-
-class StateSpec(_Strict):
-    name: StrictStr | None = None
-    q: Vector
-    qd: Vector | None = None
-    qdd: Vector | None = None
-    loads: list[LoadSpec] = []
-    expect: ExpectSpec | None = None
-
-
-class JointSpec(_Strict):
-    name: StrictStr
-    type: Literal["revolute", "prismatic"]
-    a: Scalar = 0.0
-    alpha: Scalar = 0.0
-    d: Scalar = 0.0
-    theta: Scalar = 0.0
-    mass: Mass
-    com: Vec3
-    inertia: Inertia
-
-
-class RobotSpec(_Strict):
-    schema_version: Literal[1] = Field(1, alias="schema")
-    name: StrictStr | None = None
-    source: StrictStr = ""
-    convention: Literal["standard", "modified"]
-    gravity: Vec3 = list(DEFAULT_GRAVITY)
-    joints: Annotated[list[JointSpec], Field(min_length=1, max_length=MAX_JOINTS)]
-    states: Annotated[list[StateSpec], Field(max_length=MAX_STATES)] = []
-    tolerance: ToleranceSpec | None = None  # for `rnea check`, every state of the file
-
-
-# Which model a mapping at a path belongs to (list indices dropped), for "did you mean" hints.
-_MODEL_AT = {
-    (): RobotSpec,
-    ("joints",): JointSpec,
-    ("states",): StateSpec,
-    ("states", "loads"): LoadSpec,
-    ("states", "expect"): ExpectSpec,
-    ("states", "expect", "tolerance"): ToleranceSpec,
-    ("tolerance",): ToleranceSpec,
-}
-
-
-def _keys_of(model: type[BaseModel]) -> list[str]:
-    return [field.alias or name for name, field in model.model_fields.items()]
-
-
-def _suggest(word: str, choices: list[str]) -> str:
-    close = difflib.get_close_matches(str(word), choices, n=1, cutoff=0.6)
-    return f"did you mean {close[0]!r}? " if close else ""
-
-
-def _describe(error: dict) -> str:
-    kind, value, loc = error["type"], error.get("input"), error["loc"]
-    if kind == "missing":
-        return f"missing required key {loc[-1]!r}"
-    if kind == "extra_forbidden":
-        allowed = _keys_of(_MODEL_AT.get(tuple(p for p in loc[:-1] if isinstance(p, str)), RobotSpec))
-        return f"unknown key {loc[-1]!r} ({_suggest(loc[-1], allowed)}allowed: {', '.join(allowed)})"
-    if kind == "literal_error":
-        expected = error["ctx"]["expected"]
-        hint = _suggest(value, [c.strip(" '") for c in expected.replace(" or ", ",").split(",")])
-        return f"got {shorten(value)} ({hint}allowed: {expected})"
-    if kind == "string_type":
-        return f"must be text; got {shorten(value)} (quote it in YAML: \"{value}\")"
-    if kind == "list_type":
-        return f"must be a list; got {shorten(value)}"
-    if kind in ("model_type", "dict_type", "model_attributes_type"):
-        return f"must be a mapping of keys to values; got {shorten(value)}"
-    if kind == "too_short":
-        return f"must not be empty (at least {error['ctx']['min_length']} entry)"
-    if kind == "too_long":
-        return f"too many entries: {error['ctx']['actual_length']} (at most {error['ctx']['max_length']})"
-    if kind == "value_error":
-        return str(error["ctx"]["error"])
-    return error["msg"]
-
-
-def _first_error(exc: ValidationError, doc: Document) -> SpecError:
-    def position(error):
-        # An unknown key usually explains a missing one (a typo), so it is reported first.
-        loc = doc.where(error["loc"], key=error["type"] == "extra_forbidden")
-        return (error["type"] == "missing", loc.line or 0, loc.column or 0)
-
-    errors = sorted(exc.errors(include_url=False), key=position)
-    error = errors[0]
-    loc = tuple(error["loc"])
-    if error["type"] == "missing":  # point at the mapping that lacks the key
-        return SpecError(doc.where(loc[:-1]), _describe(error), dotted(loc))
-    return doc.error(loc, _describe(error), key=error["type"] == "extra_forbidden")
+_ZERO3 = [0.0, 0.0, 0.0]
+_TOLERANCE = record(Key("abs", non_negative, None), Key("rel", non_negative, None))
+_EXPECT = record(Key("no_gravity", vector(), None), Key("gravity", vector(), None), Key("tolerance", _TOLERANCE, None))
+_LOAD = record(
+    Key("link", text),
+    Key("force", vector(3), _ZERO3),
+    Key("moment", vector(3), _ZERO3),
+    Key("frame", choice("base", "link"), "base"),
+)
+_STATE = record(
+    Key("name", text, None),
+    Key("q", vector()),
+    Key("qd", vector(), None),
+    Key("qdd", vector(), None),
+    Key("loads", list_of(_LOAD), []),
+    Key("expect", _EXPECT, None),
+)
+_JOINT = record(
+    Key("name", text),
+    Key("type", choice(*KINDS)),
+    Key("a", scalar, 0.0),
+    Key("alpha", scalar, 0.0),
+    Key("d", scalar, 0.0),
+    Key("theta", scalar, 0.0),
+    Key("mass", non_negative),
+    Key("com", vector(3)),
+    Key("inertia", _inertia),
+)
+ROBOT_SPEC = record(
+    Key("schema", choice(1), 1),
+    Key("name", text, None),
+    Key("source", text, ""),
+    Key("convention", choice(*dh.CONVENTIONS)),
+    Key("gravity", vector(3), list(DEFAULT_GRAVITY)),
+    Key("joints", list_of(_JOINT, 1, MAX_JOINTS)),
+    Key("states", list_of(_STATE, 0, MAX_STATES), []),
+    Key("tolerance", _TOLERANCE, None),  # for `rnea check`: every state of the file
+)
 
 
 # --- from spec to model -------------------------------------------------------------------------
@@ -267,9 +138,9 @@ def parse_spec(text: str, file: str = "<spec>", *, strict: bool = False) -> Spec
     if not isinstance(doc.data, dict):
         raise doc.error((), f"a robot spec must be a mapping of keys to values; got {shorten(doc.data)}")
     try:
-        spec = RobotSpec.model_validate(doc.data)
-    except ValidationError as exc:
-        raise _first_error(exc, doc) from None
+        spec = ROBOT_SPEC(doc.data, ())
+    except Invalid as exc:
+        raise doc.error(exc.path, exc.message, key=exc.at_key) from None
     found: list[SpecWarning] = []
     robot = _build_robot(spec, doc, Path(file).stem, found, strict)
     states = tuple(_build_state(spec.states[i], i, robot, doc) for i in range(len(spec.states)))
@@ -277,7 +148,7 @@ def parse_spec(text: str, file: str = "<spec>", *, strict: bool = False) -> Spec
     return Spec(robot, states, tuple(found), doc, _tolerance(spec.tolerance))
 
 
-def _tolerance(ts: ToleranceSpec | None) -> Tolerance:
+def _tolerance(ts) -> Tolerance:
     return Tolerance() if ts is None else Tolerance(ts.abs, ts.rel)
 
 
@@ -302,12 +173,12 @@ def _unique(names: list[str], section: str, doc: Document) -> None:
         seen[name] = i
 
 
-def _build_robot(spec: RobotSpec, doc: Document, default_name: str, found: list, strict: bool) -> Robot:
+def _build_robot(spec, doc: Document, default_name: str, found: list, strict: bool) -> Robot:
     _unique([j.name for j in spec.joints], "joints", doc)
     rows = [(j.a, j.alpha, j.d, j.theta) for j in spec.joints]
     joints = []
     for i, (js, (tree, post)) in enumerate(zip(spec.joints, dh.chain_transforms(spec.convention, rows))):
-        inertia = np.array(js.inertia)
+        inertia = js.inertia
         violation = triangle_violation(inertia)
         if violation:
             if strict:
@@ -337,7 +208,7 @@ def _build_robot(spec: RobotSpec, doc: Document, default_name: str, found: list,
     )
 
 
-def _build_state(ss: StateSpec, index: int, robot: Robot, doc: Document) -> State:
+def _build_state(ss, index: int, robot: Robot, doc: Document) -> State:
     n, where = robot.n, ("states", index)
     vectors = {}
     for key in ("q", "qd", "qdd"):
@@ -347,7 +218,7 @@ def _build_state(ss: StateSpec, index: int, robot: Robot, doc: Document) -> Stat
     for k, load in enumerate(ss.loads):
         if load.link not in robot.joint_names:
             names = list(robot.joint_names)
-            raise doc.error(where + ("loads", k, "link"), f"no joint named {load.link!r} ({_suggest(load.link, names)}allowed: {', '.join(names)})")
+            raise doc.error(where + ("loads", k, "link"), f"no joint named {load.link!r} ({suggest(load.link, names)}allowed: {', '.join(names)})")
         tables[load.frame][robot.index(load.link)] += np.r_[load.force, load.moment]
     return State(
         expect=_expectation(ss.expect, where + ("expect",), robot, doc),
@@ -366,7 +237,7 @@ def _per_joint(values: list[float], path: tuple, robot: Robot, doc: Document) ->
     return values
 
 
-def _expectation(es: ExpectSpec | None, path: tuple, robot: Robot, doc: Document) -> Expectation | None:
+def _expectation(es, path: tuple, robot: Robot, doc: Document) -> Expectation | None:
     if es is None:
         return None
     if es.no_gravity is None and es.gravity is None:
