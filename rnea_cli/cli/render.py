@@ -10,8 +10,8 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from .model import Robot
-from .solve import StateResult
+from ..model import Robot
+from ..solve import StateResult
 
 TABLE_DIGITS = 4
 
