@@ -72,6 +72,7 @@ _JOINT = record(
     Key("com", vector(3)),
     Key("inertia", _inertia),
 )
+_WAYPOINT = record(Key("t", scalar), Key("q", vector()))
 ROBOT_SPEC = record(
     Key("schema", choice(1), 1),
     Key("name", text, None),
@@ -81,6 +82,7 @@ ROBOT_SPEC = record(
     Key("joints", list_of(_JOINT, 1, MAX_JOINTS)),
     Key("states", list_of(_STATE, 0, MAX_STATES), []),
     Key("tolerance", _TOLERANCE, None),  # for `rnea check`: every state of the file
+    Key("waypoints", list_of(_WAYPOINT, 2), None),  # for `rnea traj` / `rnea batch --traj`
 )
 
 
@@ -123,6 +125,12 @@ class State:
 
 
 @dataclass(frozen=True, eq=False)
+class Waypoint:
+    t: float  # s, strictly increasing along the list
+    q: np.ndarray  # (n,) rad or m
+
+
+@dataclass(frozen=True, eq=False)
 class Spec:
     """A loaded spec: the robot model, the states to evaluate, and the warnings found on the way."""
 
@@ -131,6 +139,7 @@ class Spec:
     warnings: tuple[SpecWarning, ...]
     document: Document
     tolerance: Tolerance = Tolerance()  # the file's own, for `rnea check`
+    waypoints: tuple[Waypoint, ...] = ()  # for trajectory generation; empty when the spec has none
 
 
 def parse_spec(text: str, file: str = "<spec>", *, strict: bool = False) -> Spec:
@@ -145,7 +154,18 @@ def parse_spec(text: str, file: str = "<spec>", *, strict: bool = False) -> Spec
     robot = _build_robot(spec, doc, Path(file).stem, found, strict)
     states = tuple(_build_state(spec.states[i], i, robot, doc) for i in range(len(spec.states)))
     _unique([s.name for s in states], "states", doc)
-    return Spec(robot, states, tuple(found), doc, _tolerance(spec.tolerance))
+    waypoints = _waypoints(spec.waypoints or [], robot, doc)
+    return Spec(robot, states, tuple(found), doc, _tolerance(spec.tolerance), waypoints)
+
+
+def _waypoints(raw: list, robot: Robot, doc: Document) -> tuple[Waypoint, ...]:
+    out = []
+    for i, wp in enumerate(raw):
+        q = frozen_array(_per_joint(wp.q, ("waypoints", i, "q"), robot, doc))
+        if out and wp.t <= out[-1].t:
+            raise doc.error(("waypoints", i, "t"), f"times must increase; {wp.t} follows {out[-1].t}")
+        out.append(Waypoint(wp.t, q))
+    return tuple(out)
 
 
 def _tolerance(ts) -> Tolerance:

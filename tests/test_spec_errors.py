@@ -49,7 +49,7 @@ CASES = {
     "unknown top key": (
         GOOD + "gravty: [0, 0, -9.81]\n",
         "13:1: gravty: unknown key 'gravty' (did you mean 'gravity'? allowed: schema, name, source, convention, "
-        "gravity, joints, states, tolerance)",
+        "gravity, joints, states, tolerance, waypoints)",
     ),
     "duplicate key": (edit("    mass: 2\n", "    mass: 2\n    mass: 3\n"), "8:5: joints[0].mass: duplicate key 'mass' (first given at line 7)"),
     "unknown joint type": (
@@ -175,3 +175,15 @@ def test_model_is_immutable():
         robot.joints[0].com[0] = 1.0
     with pytest.raises(AttributeError):
         robot.joints[0].mass = 3.0  # type: ignore[misc]
+
+
+def test_waypoints_are_read_and_checked():
+    text = GOOD + "waypoints:\n  - {t: 0, q: [0]}\n  - {t: 1.5, q: [pi/2]}\n"
+    spec = parse_spec(text, "wp.yaml")
+    assert [(w.t, w.q.tolist()) for w in spec.waypoints] == [(0.0, [0.0]), (1.5, [np.pi / 2])]
+    with pytest.raises(SpecError) as caught:
+        parse_spec(text + "  - {t: 1.5, q: [0]}\n", "wp.yaml")
+    assert str(caught.value) == "wp.yaml:16:9: waypoints[2].t: times must increase; 1.5 follows 1.5"
+    with pytest.raises(SpecError, match=r"^wp.yaml:14:14: waypoints\[0\].q: has 2 values; the robot has 1 joints"):
+        parse_spec(GOOD + "waypoints:\n  - {t: 0, q: [0, 1]}\n  - {t: 1, q: [0]}\n", "wp.yaml")
+    assert parse_spec(GOOD, "good.yaml").waypoints == ()
