@@ -184,6 +184,6 @@ def test_waypoints_are_read_and_checked():
     with pytest.raises(SpecError) as caught:
         parse_spec(text + "  - {t: 1.5, q: [0]}\n", "wp.yaml")
     assert str(caught.value) == "wp.yaml:16:9: waypoints[2].t: times must increase; 1.5 follows 1.5"
-    with pytest.raises(SpecError, match=r"^wp.yaml:14:14: waypoints\[0\].q: has 2 values; the robot has 1 joints"):
+    with pytest.raises(SpecError, match=r"^wp.yaml:14:15: waypoints\[0\].q: has 2 values; the robot has 1 joints"):
         parse_spec(GOOD + "waypoints:\n  - {t: 0, q: [0, 1]}\n  - {t: 1, q: [0]}\n", "wp.yaml")
     assert parse_spec(GOOD, "good.yaml").waypoints == ()
