@@ -7,6 +7,7 @@ every value back to its line and column for error messages.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -45,11 +46,19 @@ class Document:
         return SpecError(self.where(path, key=key), message, dotted(path))
 
 
+_PLAIN_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
 def dotted(path: Path_) -> str | None:
     """('joints', 2, 'mass') -> 'joints[2].mass'."""
     out = ""
     for part in path:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+        if isinstance(part, int):
+            out += f"[{part}]"
+        elif not _PLAIN_KEY.fullmatch(part):  # quoted, so that odd keys cannot break the line
+            out += f"[{part!r}]"
+        else:
+            out += f".{part}" if out else part
     return out or None
 
 
@@ -105,7 +114,10 @@ class _Walker:
 def parse_yaml(text: str, file: str) -> Document:
     """Parse one YAML document; every failure is a SpecError with a location."""
     doc = Document(file=file, data=None)
-    loader = yaml.SafeLoader(text)
+    try:
+        loader = yaml.SafeLoader(text)  # checks for unprintable characters at once
+    except yaml.reader.ReaderError as exc:
+        raise _reader_error(exc, text, file) from None
     try:
         node = loader.get_single_node()
         if node is None:
@@ -115,6 +127,8 @@ def parse_yaml(text: str, file: str) -> Document:
         mark = exc.problem_mark or exc.context_mark
         loc = Location(file, mark.line + 1, mark.column + 1) if mark else Location(file)
         raise SpecError(loc, f"YAML syntax: {exc.problem or exc.context}") from None
+    except yaml.reader.ReaderError as exc:
+        raise _reader_error(exc, text, file) from None
     except yaml.YAMLError as exc:
         raise SpecError(Location(file), f"YAML: {exc}") from None
     except RecursionError:
@@ -122,6 +136,12 @@ def parse_yaml(text: str, file: str) -> Document:
     finally:
         loader.dispose()
     return doc
+
+
+def _reader_error(exc: yaml.reader.ReaderError, text: str, file: str) -> SpecError:
+    before = text[: exc.position]
+    line, column = before.count("\n") + 1, exc.position - (before.rfind("\n") + 1) + 1
+    return SpecError(Location(file, line, column), f"YAML: character #x{exc.character:04x} is not allowed in YAML text")
 
 
 def read_text(path: str | Path) -> str:

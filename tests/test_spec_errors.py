@@ -37,6 +37,8 @@ ALLOWED_EXPR = "a number, or an expression of numbers, pi, + - * / ( ) with an o
 CASES = {
     "yaml syntax": ("name: [x\nconvention: standard\n", "2:11: YAML syntax: expected ',' or ']', but got ':'"),
     "tab": ("name: x\n\tconvention: standard\n", "2:1: YAML syntax: found character '\\t' that cannot start any token"),
+    "control character": ("name: x\nsource: a\x1fb\n", "2:10: YAML: character #x001f is not allowed in YAML text"),  # found by fuzzing
+    "odd key": (GOOD + '"a\\rb": 1\n', "13:1: ['a\\rb']: unknown key 'a\\rb' (allowed: schema, name, source, convention, gravity, joints, states, tolerance, waypoints)"),  # found by fuzzing: a CR in a key
     "empty file": ("", "1:1: the file is empty (expected a robot spec mapping)"),
     "not a mapping": ("- 1\n", "1:1: a robot spec must be a mapping of keys to values; got [1]"),
     "missing mass": (edit("    mass: 2\n", ""), "4:5: joints[0].mass: missing required key 'mass'"),
