@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .engine import rnea
+from .errors import Location, SpecError
 from .model import Robot
 from .spec import State
 
@@ -27,6 +28,23 @@ def solve_states(robot: Robot, states: tuple[State, ...] | list[State]) -> list[
     loads = np.array([none if s.loads is None else s.loads for s in states])
     link_loads = np.array([none if s.link_loads is None else s.link_loads for s in states])
     kwargs = dict(loads=loads, link_loads=link_loads)
-    without = rnea(robot, q, qd, qdd, gravity=0, **kwargs)
-    with_gravity = rnea(robot, q, qd, qdd, **kwargs)
+    with np.errstate(all="ignore"):  # overflow is reported below, per state and joint, not as a warning
+        without = rnea(robot, q, qd, qdd, gravity=0, **kwargs)
+        with_gravity = rnea(robot, q, qd, qdd, **kwargs)
+    for label, tau in (("without gravity", without), ("with gravity", with_gravity)):
+        _ensure_finite(robot, states, tau, label)
     return [StateResult(s, without[k], with_gravity[k]) for k, s in enumerate(states)]
+
+
+def _ensure_finite(robot: Robot, states, tau: np.ndarray, label: str) -> None:
+    """Every number that leaves the tool is finite: extreme (valid) inputs that overflow are an error."""
+    bad = np.argwhere(~np.isfinite(tau))
+    if bad.size:
+        k, i = bad[0]
+        state = states[k]
+        raise SpecError(
+            state.location or Location("<states>"),
+            f"state {state.name!r}: the {robot.joints[i].kind.effort_name} {label} at joint "
+            f"{robot.joints[i].name!r} is {tau[k, i]} (the inputs overflow double precision; use SI units "
+            "and physically sensible values)",
+        )

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from . import dh
-from .errors import SpecError, SpecWarning, shorten
+from .errors import Location, SpecError, SpecWarning, shorten
 from .inertia import inertia_matrix, inertia_problem, triangle_violation
 from .joint_kinds import KINDS
 from .model import DHRow, Joint, Robot, frozen_array
@@ -122,6 +122,7 @@ class State:
     loads: np.ndarray | None = None  # (n, 6) base axes
     link_loads: np.ndarray | None = None  # (n, 6) link axes
     expect: Expectation | None = None
+    location: Location | None = None  # where the state stands in its file, for error messages
 
 
 @dataclass(frozen=True, eq=False)
@@ -241,6 +242,7 @@ def _build_state(ss, index: int, robot: Robot, doc: Document) -> State:
             raise doc.error(where + ("loads", k, "link"), f"no joint named {load.link!r} ({suggest(load.link, names)}allowed: {', '.join(names)})")
         tables[load.frame][robot.index(load.link)] += np.r_[load.force, load.moment]
     return State(
+        location=doc.where(where),
         expect=_expectation(ss.expect, where + ("expect",), robot, doc),
         name=ss.name if ss.name is not None else str(index + 1),
         q=vectors["q"],

@@ -219,3 +219,32 @@ def test_console_script_end_to_end():
     assert done.returncode == 0 and json.loads(done.stdout)["robot"] == "RR planar arm (exercise 2)"
     done = subprocess.run([exe, "solve", "nope.yaml"], capture_output=True, text=True)
     assert (done.returncode, done.stdout, done.stderr) == (2, "", "nope.yaml: no such file\n")
+
+
+def test_results_that_overflow_are_an_error_naming_state_and_joint(tmp_path):
+    path = _bad(
+        tmp_path,
+        "convention: standard\njoints:\n"
+        "  - {name: j1, type: revolute, a: 1, mass: 1.0e300, com: [-0.5, 0, 0], inertia: [1, 1, 1]}\n"
+        "states:\n  - {name: fast, q: [0], qdd: [1.0e300]}\n",
+    )
+    result = invoke("solve", path, "--format", "csv")
+    assert result.exit_code == 2 and result.stdout == ""
+    assert result.stderr == (
+        f"{path}:5:5: state 'fast': the torque without gravity at joint 'j1' is inf "
+        "(the inputs overflow double precision; use SI units and physically sensible values)\n"
+    )
+
+
+def test_huge_values_are_shown_in_exponent_form(tmp_path):
+    path = _bad(
+        tmp_path,
+        "convention: standard\njoints:\n"
+        "  - {name: j1, type: revolute, a: 1, mass: 2, com: [-0.5, 0, 0], inertia: [1, 1, 1]}\n"
+        "states:\n  - {name: fast, q: [0], qdd: [1.0e12]}\n",
+    )
+    result = invoke("solve", path)
+    assert result.exit_code == 0
+    assert "  q̈ = [1.0000e+12]" in result.stdout.splitlines()
+    row = next(line for line in result.stdout.splitlines() if line.startswith("│ j1 "))
+    assert [c.strip() for c in row.strip("│").split("│")][3] == f"{(1 + 2 * 0.25) * 1e12:.4e}"  # (Izz + m r²) q̈

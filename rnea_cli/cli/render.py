@@ -17,10 +17,12 @@ TABLE_DIGITS = 4
 
 
 def _vector(values, digits: int) -> str:
-    return "[" + ", ".join(f"{v:.{digits}f}" for v in values) + "]"
+    return "[" + ", ".join(_number(v, digits) for v in values) + "]"
 
 
 def _number(value: float, digits: int) -> str:
+    if abs(value) >= 1e9:  # fixed point would print dozens of meaningless digits
+        return f"{value:.{digits}e}"
     text = f"{value:.{digits}f}"
     return text[1:] if text.startswith("-") and float(text) == 0 else text  # no "-0.0000"
 
