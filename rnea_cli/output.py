@@ -5,12 +5,9 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
-import tempfile
 from collections.abc import Callable
-from pathlib import Path
 
-from .errors import Location, SpecError
+from .atomic import write_atomic  # noqa: F401  (re-exported: writers import it from here)
 from .solve import StateResult
 
 CSV_COLUMNS = ("state", "joint", "type", "unit", "no_gravity", "gravity")
@@ -63,31 +60,6 @@ def results_json(robot, results: list[StateResult], digits: int | None = None) -
         ],
     }
     return json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
-
-
-def write_atomic(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` so that readers see the old file or the whole new one, never half.
-
-    The temporary file lives in the target folder (so the rename is atomic on one file system), is
-    fsynced before the rename, and is removed if anything fails.
-    """
-    target = Path(path)
-    folder = target.parent if str(target.parent) else Path(".")
-    try:
-        handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
-    except OSError as exc:
-        raise SpecError(Location(str(path)), f"cannot write: {exc.strerror}") from None
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8", newline="") as out:
-            out.write(text)
-            out.flush()
-            os.fsync(out.fileno())
-        os.replace(temporary, target)
-    except BaseException as exc:
-        Path(temporary).unlink(missing_ok=True)
-        if isinstance(exc, OSError):
-            raise SpecError(Location(str(path)), f"cannot write: {exc.strerror}") from None
-        raise
 
 
 CHECK_COLUMNS = ("file", "state", "joint", "column", "expected", "got", "difference", "allowed", "passed")
