@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import Location, SpecError, shorten
+from .yaml_source import read_text
 
 REQUIRED = ("state", "joint", "no_gravity", "gravity")
 MAX_BYTES = 50 * 1024 * 1024
@@ -23,20 +24,7 @@ class GoldenRow:
 
 
 def read_golden(path: str | Path) -> list[GoldenRow]:
-    name = str(path)
-    try:
-        if Path(path).stat().st_size > MAX_BYTES:
-            raise SpecError(Location(name), f"golden file larger than {MAX_BYTES} bytes")
-        text = Path(path).read_text(encoding="utf-8")
-    except SpecError:
-        raise
-    except FileNotFoundError:
-        raise SpecError(Location(name), "no such file") from None
-    except UnicodeDecodeError as exc:
-        raise SpecError(Location(name), f"not UTF-8 text (byte {exc.start})") from None
-    except OSError as exc:
-        raise SpecError(Location(name), f"cannot read: {exc.strerror}") from None
-    return parse_golden(text, name)
+    return parse_golden(read_text(path, MAX_BYTES, "a golden file"), str(path))
 
 
 def parse_golden(text: str, name: str) -> list[GoldenRow]:

@@ -144,13 +144,13 @@ def _reader_error(exc: yaml.reader.ReaderError, text: str, file: str) -> SpecErr
     return SpecError(Location(file, line, column), f"YAML: character #x{exc.character:04x} is not allowed in YAML text")
 
 
-def read_text(path: str | Path) -> str:
-    """Read a spec file, refusing what is not a sane text file, with the user's own path in errors."""
+def read_text(path: str | Path, max_bytes: int = MAX_BYTES, what: str = "a spec") -> str:
+    """Read a UTF-8 input file, refusing what is not a sane text file, with the user's own path in errors."""
     name = str(path)
     try:
         size = Path(path).stat().st_size
-        if size > MAX_BYTES:
-            raise SpecError(Location(name), f"file is {size} bytes; a spec may be at most {MAX_BYTES} bytes")
+        if size > max_bytes:
+            raise SpecError(Location(name), f"file is {size} bytes; {what} may be at most {max_bytes} bytes")
         return Path(path).read_text(encoding="utf-8")
     except SpecError:
         raise
