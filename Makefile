@@ -3,13 +3,16 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+BENCH_STAMP := $(VENV)/.installed-bench
 
-.PHONY: run test check clean
+.PHONY: run test check bench bench-quick clean
 
 run: $(STAMP)
 	$(BIN)/rnea solve robots/rrr.yaml
 
+# The benchmark's smoke run first (a few seconds), so that pytest's summary is the last line.
 test: $(STAMP)
+	$(MAKE) --no-print-directory bench-quick
 	$(BIN)/python -m pytest
 
 # Guard the robot models: every expect: block in robots/ must still hold (JUnit report for CI).
@@ -17,12 +20,25 @@ check: $(STAMP)
 	mkdir -p build
 	$(BIN)/rnea check robots/*.yaml --junit build/junit-robots.xml
 
+# Full benchmark (minutes): rnea_cli vs Pinocchio and the Robotics Toolbox, N = 1 … 1 000 000;
+# writes bench/results/results.md, results.json and rnea_bench.png.
+bench: $(BENCH_STAMP)
+	$(BIN)/python bench/bench_rnea.py
+
+# CI-sized: small N, few repeats, no Robotics Toolbox or matplotlib needed; checks agreement too.
+bench-quick: $(STAMP)
+	$(BIN)/python bench/bench_rnea.py --quick --out $(VENV)/bench-quick
+
 # Reinstall when the project's dependencies change.
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+	$(BIN)/python -m pip install --quiet -e '.[test,fast]'
 	touch $(STAMP)
+
+$(BENCH_STAMP): $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[test,fast,bench]'
+	touch $(BENCH_STAMP)
 
 clean:
 	rm -rf $(VENV) .pytest_cache build *.egg-info

@@ -1,20 +1,44 @@
-"""The Recursive Newton–Euler Algorithm, written as in the textbooks (Craig §6.5, Siciliano §7.5).
+"""Inverse dynamics with the Recursive Newton–Euler Algorithm: the textbook reference and the public entry.
 
-Every quantity is expressed in the frame of the body it belongs to, and every array carries a
-leading batch axis of states, so a whole trajectory runs through one pass of the recursion.
-Gravity enters as an upward acceleration of the base (Luh, Walker & Paul's trick), so the torques
-without gravity are the same call with zero gravity.
+``rnea_reference`` is the recursion as written in the textbooks (Craig §6.5, Siciliano §7.5). Every
+quantity is expressed in the frame of the body it belongs to, and every array carries a leading
+batch axis of states, so a whole trajectory runs through one pass of the recursion. Gravity enters
+as an upward acceleration of the base (Luh, Walker & Paul's trick), so the torques without gravity
+are the same call with zero gravity.
+
+``rnea`` is what users call: the same inputs and results, computed by the fastest path available —
+
+* ``"numba"``: ``jit.py``, the robot's unrolled recursion compiled to a loop over states and run
+  on both cores (optional extra ``fast``; numba is imported only for batches of at least
+  ``NUMBA_MIN_BATCH`` states, so ``import rnea_cli`` and small batches stay cheap; once a robot's
+  kernel is loaded, smaller batches of that robot use it too);
+* ``"numpy"``: ``soa.py``, the recursion unrolled for the robot (``tape.py``) and run on
+  structure-of-arrays chunks — always available;
+* ``"reference"``: ``rnea_reference`` itself.
+
+The keyword ``engine=`` or the environment variable ``RNEA_ENGINE`` forces one; ``"auto"`` (the
+default) picks numba if it is installed and the batch is worth it, else numpy. Every path agrees
+with the reference to ~1e-15 relative (tests/test_fast_engine.py checks 1e-12).
 """
 
 from __future__ import annotations
+
+import importlib.util
+import os
+import sys
+import weakref
 
 import numpy as np
 
 from .joint_kinds import joint_motion
 from .model import Robot
 
+ENGINES = ("auto", "numba", "numpy", "reference")
+NUMBA_MIN_BATCH = 50_000  # smaller batches never import numba (~0.6 s with a warm kernel cache)
 
-def rnea(robot: Robot, q, qd=None, qdd=None, *, gravity=None, loads=None, link_loads=None) -> np.ndarray:
+
+def rnea(robot: Robot, q, qd=None, qdd=None, *, gravity=None, loads=None, link_loads=None,
+         engine: str | None = None) -> np.ndarray:
     """Joint torques (N·m, revolute) and forces (N, prismatic) that produce motion (q, q̇, q̈).
 
     ``q``, ``qd``, ``qdd``: shape ``(n,)`` for one state or ``(N, n)`` for N states (qd and qdd
@@ -22,12 +46,84 @@ def rnea(robot: Robot, q, qd=None, qdd=None, *, gravity=None, loads=None, link_l
     base axes. ``loads`` / ``link_loads``: external wrenches ``[fx, fy, fz, mx, my, mz]`` acting on
     each link at its centre of mass, shape ``(n, 6)`` or ``(N, n, 6)``, written in base axes /
     in the link's own (DH) frame. Returns an array shaped like ``q``.
+
+    ``engine``: ``"auto"`` (default, or ``$RNEA_ENGINE``), ``"numba"``, ``"numpy"`` or
+    ``"reference"``; all give the same torques to ~1e-15 relative.
     """
+    q, qd, qdd, single = _states(robot, q, qd, qdd)
+    g = _gravity(robot, gravity)
+    N = q.shape[0]
+    base_loads, own_loads = _compact_loads(robot, loads, N), _compact_loads(robot, link_loads, N)
+    path = engine_for(robot, N, engine, base_loads, own_loads)
+    if path == "reference":
+        tau = _recursion(robot, q, qd, qdd, g, _broadcast(robot, base_loads, N), _broadcast(robot, own_loads, N))
+    elif path == "numba":
+        from .jit import rnea_numba
+
+        tau = rnea_numba(robot, q, qd, qdd, g, base_loads, own_loads)
+    else:
+        from .soa import rnea_soa
+
+        tau = rnea_soa(robot, q, qd, qdd, g, base_loads, own_loads)
+    return tau[0] if single else tau
+
+
+def rnea_reference(robot: Robot, q, qd=None, qdd=None, *, gravity=None, loads=None, link_loads=None) -> np.ndarray:
+    """The textbook recursion on (N, 3) arrays: the definition every faster path is tested against."""
     q, qd, qdd, single = _states(robot, q, qd, qdd)
     g = _gravity(robot, gravity)
     base_loads, own_loads = _loads(robot, loads, q.shape[0]), _loads(robot, link_loads, q.shape[0])
     tau = _recursion(robot, q, qd, qdd, g, base_loads, own_loads)
     return tau[0] if single else tau
+
+
+def engine_for(robot: Robot, N: int, engine: str | None = None, loads=None, link_loads=None) -> str:
+    """Which path ``rnea`` takes for ``N`` states of ``robot`` (loads: None, (n, 6) or (N, n, 6)).
+
+    ``auto``: numba if it is installed and either the batch has ``NUMBA_MIN_BATCH`` states or more,
+    or this robot's kernel for this layout of loads is already loaded in the process (then even
+    one state is cheaper there); else numpy. A new robot costs a compilation (seconds, once per
+    machine: kernels are cached on disk) or a load from the cache (~0.3 s, once per process), which
+    only a large batch repays.
+    """
+    choice = (engine or os.environ.get("RNEA_ENGINE") or "auto").strip().lower()
+    if choice not in ENGINES:
+        raise ValueError(f"unknown engine {choice!r}; expected one of {', '.join(ENGINES)}")
+    if choice == "numba" and not numba_available():
+        raise ImportError("engine 'numba' needs numba: pip install 'rnea[fast]'")
+    if choice != "auto":
+        return choice
+    if not _supported(robot):
+        return "reference"
+    if not numba_available():
+        return "numpy"
+    if N >= NUMBA_MIN_BATCH:
+        return "numba"
+    jit = sys.modules.get("rnea_cli.jit")
+    if jit is not None and jit.loaded(robot, loads, link_loads):
+        return "numba"
+    return "numpy"
+
+
+_numba_found: bool | None = None
+_unrollable: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _supported(robot: Robot) -> bool:
+    """Whether the fast paths can unroll this robot (every joint moves about or along its z)."""
+    if robot not in _unrollable:
+        from .tape import supported  # a small module; no numba
+
+        _unrollable[robot] = supported(robot)
+    return _unrollable[robot]
+
+
+def numba_available() -> bool:
+    """Whether numba is installed (looked up once, without importing it)."""
+    global _numba_found
+    if _numba_found is None:
+        _numba_found = importlib.util.find_spec("numba") is not None
+    return _numba_found
 
 
 def _recursion(robot, q, qd, qdd, g, base_loads, own_loads) -> np.ndarray:
@@ -134,3 +230,20 @@ def _loads(robot: Robot, loads, N: int):
     if loads.shape not in ((robot.n, 6), (N, robot.n, 6)):
         raise ValueError(f"loads must have shape ({robot.n}, 6) or ({N}, {robot.n}, 6); got {loads.shape}")
     return np.broadcast_to(loads, (N, robot.n, 6))
+
+
+def _compact_loads(robot: Robot, loads, N: int):
+    """Validated loads as None (none, or all zero), (n, 6) shared by every state, or (N, n, 6)."""
+    if loads is None:
+        return None
+    loads = np.asarray(loads, dtype=float)
+    _loads(robot, loads, N)  # the same checks and messages
+    if loads.ndim == 3 and N == 1:
+        loads = loads[0]
+    if not loads.any():
+        return None
+    return loads
+
+
+def _broadcast(robot: Robot, loads, N: int):
+    return None if loads is None else np.broadcast_to(loads, (N, robot.n, 6))
