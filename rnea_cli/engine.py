@@ -126,7 +126,31 @@ def numba_available() -> bool:
     return _numba_found
 
 
+def transmitted_wrenches(robot: Robot, q, qd=None, qdd=None, *, gravity=None, loads=None, link_loads=None):
+    """(f, n): the force and moment that link i−1 exerts on link i through joint i, for every joint.
+
+    Each (N, n, 3) or (n, 3), in body i's axes, the moment about body i's origin (on joint i's axis):
+    the internal forces of the reference recursion's backward pass, whose projections on the joint
+    axes are ``rnea_reference``'s torques. Inputs as for ``rnea``.
+    """
+    q, qd, qdd, single = _states(robot, q, qd, qdd)
+    g = _gravity(robot, gravity)
+    base_loads, own_loads = _loads(robot, loads, q.shape[0]), _loads(robot, link_loads, q.shape[0])
+    f, n = _wrenches(robot, q, qd, qdd, g, base_loads, own_loads)
+    return (f[0], n[0]) if single else (f, n)
+
+
 def _recursion(robot, q, qd, qdd, g, base_loads, own_loads) -> np.ndarray:
+    """τ: each joint's transmitted wrench projected on its motion subspace."""
+    f, n = _wrenches(robot, q, qd, qdd, g, base_loads, own_loads)
+    S_lin = np.array([joint.kind.linear for joint in robot.joints])  # (n, 3)
+    S_ang = np.array([joint.kind.angular for joint in robot.joints])
+    return np.einsum("nij,ij->ni", f, S_lin) + np.einsum("nij,ij->ni", n, S_ang)
+
+
+def _wrenches(robot, q, qd, qdd, g, base_loads, own_loads) -> tuple[np.ndarray, np.ndarray]:
+    """The textbook recursion: for every joint i, the force f_i and moment n_i (about body i's origin)
+    that link i−1 exerts on link i, in body i's axes, (N, n, 3) each."""
     N = q.shape[0]
     w = np.zeros((N, 3))  # angular velocity of the parent body, its own axes
     dw = np.zeros((N, 3))  # angular acceleration
@@ -157,7 +181,8 @@ def _recursion(robot, q, qd, qdd, g, base_loads, own_loads) -> np.ndarray:
         links.append((E, p))
 
     # Backward pass: wrenches transmitted through the joints, tip to base.
-    tau = np.empty((N, robot.n))
+    f_joint = np.empty((N, robot.n, 3))
+    n_joint = np.empty((N, robot.n, 3))
     f_child = np.zeros((N, 3))
     n_child = np.zeros((N, 3))
     E_child = p_child = None
@@ -169,10 +194,10 @@ def _recursion(robot, q, qd, qdd, g, base_loads, own_loads) -> np.ndarray:
         n = moments[i] + n_from_child + np.cross(joint.com, forces[i])
         if p_child is not None:
             n = n + np.cross(p_child, f_from_child)
-        tau[:, i] = f @ np.asarray(joint.kind.linear) + n @ np.asarray(joint.kind.angular)
+        f_joint[:, i], n_joint[:, i] = f, n
         f_child, n_child = f, n
         E_child, p_child = links[i]
-    return tau
+    return f_joint, n_joint
 
 
 def _to_child(E: np.ndarray, v: np.ndarray) -> np.ndarray:

@@ -40,7 +40,7 @@ def joint_motion(kind: JointKind, q: np.ndarray) -> tuple[np.ndarray, np.ndarray
     """Rotation (N, 3, 3) and translation (N, 3) that joint variable ``q`` (N,) produces in the joint frame."""
     axis = np.asarray(kind.angular)
     c, s = np.cos(q * axis[2]), np.sin(q * axis[2])  # only z axes exist: S is (0, 0, 1) or zero
-    rot = np.zeros(q.shape + (3, 3))
+    rot = np.zeros(q.shape + (3, 3), dtype=c.dtype)  # complex q stays complex (complex-step derivatives)
     rot[..., 0, 0], rot[..., 0, 1] = c, -s
     rot[..., 1, 0], rot[..., 1, 1] = s, c
     rot[..., 2, 2] = 1.0

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .drives import Drive
 from .joint_kinds import JointKind
 
 
@@ -36,6 +37,7 @@ class Joint:
     inertia: np.ndarray  # (3, 3) about the CoM, body-frame axes
     link_rotation: np.ndarray  # (3, 3) body ← user's link frame (DH frame i), for link-frame loads
     link_translation: np.ndarray  # (3,) link frame origin in the body frame
+    drive: Drive | None = None  # motor and gear (drives.py); None: not modelled
 
 
 @dataclass(frozen=True, eq=False)

@@ -56,6 +56,13 @@ def non_negative(value: Any, path: tuple) -> float:
     return number
 
 
+def positive(value: Any, path: tuple) -> float:
+    number = scalar(value, path)
+    if number <= 0:
+        raise Invalid(path, f"must be > 0; got {number}")
+    return number
+
+
 def text(value: Any, path: tuple) -> str:
     if not isinstance(value, str):
         raise Invalid(path, f"must be text; got {shorten(value)} (quote it in YAML: \"{value}\")")

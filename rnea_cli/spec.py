@@ -14,12 +14,13 @@ from typing import Any
 
 import numpy as np
 
-from . import dh
+from . import dh, frames
 from .errors import Location, SpecError, SpecWarning, shorten
 from .inertia import inertia_matrix, inertia_problem, triangle_violation
 from .joint_kinds import KINDS
+from .drives import Drive
 from .model import DHRow, Joint, Robot, frozen_array
-from .schema import Invalid, Key, choice, list_of, non_negative, record, scalar, suggest, text, vector
+from .schema import Invalid, Key, choice, list_of, non_negative, positive, record, scalar, suggest, text, vector
 from .yaml_source import Document, dotted, parse_yaml, read_text
 
 DEFAULT_GRAVITY = (0.0, 0.0, -9.81)
@@ -58,32 +59,90 @@ _STATE = record(
     Key("q", vector()),
     Key("qd", vector(), None),
     Key("qdd", vector(), None),
+    Key("tau", vector(), None),  # instead of qdd: the accelerations these torques produce
     Key("loads", list_of(_LOAD), []),
     Key("expect", _EXPECT, None),
 )
-_JOINT = record(
+_ORIGIN = record(Key("xyz", vector(3), _ZERO3), Key("rpy", vector(3), _ZERO3))
+
+
+def _axis(value: Any, path: tuple) -> list[float]:
+    try:
+        return frames.unit_axis(vector(3)(value, path))
+    except ValueError as exc:
+        raise Invalid(path, f"{exc}; expected a direction in the joint frame, e.g. [0, 0, 1]") from None
+
+
+CONVENTIONS = (*dh.CONVENTIONS, frames.CONVENTION)
+_DH_KEYS = ("a", "alpha", "d", "theta")
+_FRAME_KEYS = ("origin", "axis")
+_DRIVE = record(  # drives.py: motor-side torque
+    Key("gear_ratio", positive, 1.0),
+    Key("motor_inertia", non_negative, 0.0),
+    Key("viscous", non_negative, 0.0),
+    Key("coulomb", non_negative, 0.0),
+)
+_JOINT_KEYS = (  # per convention, _joint() leaves out the other family's placement keys
     Key("name", text),
     Key("type", choice(*KINDS)),
     Key("a", scalar, 0.0),
     Key("alpha", scalar, 0.0),
     Key("d", scalar, 0.0),
     Key("theta", scalar, 0.0),
+    Key("origin", _ORIGIN, _ORIGIN({}, ())),  # convention: frames
+    Key("axis", _axis, [0.0, 0.0, 1.0]),  # convention: frames
     Key("mass", non_negative),
     Key("com", vector(3)),
     Key("inertia", _inertia),
+    Key("drive", _DRIVE, None),
 )
 _WAYPOINT = record(Key("t", scalar), Key("q", vector()))
-ROBOT_SPEC = record(
-    Key("schema", choice(1), 1),
-    Key("name", text, None),
-    Key("source", text, ""),
-    Key("convention", choice(*dh.CONVENTIONS)),
-    Key("gravity", vector(3), list(DEFAULT_GRAVITY)),
-    Key("joints", list_of(_JOINT, 1, MAX_JOINTS)),
-    Key("states", list_of(_STATE, 0, MAX_STATES), []),
-    Key("tolerance", _TOLERANCE, None),  # for `rnea check`: every state of the file
-    Key("waypoints", list_of(_WAYPOINT, 2), None),  # for `rnea traj` / `rnea batch --traj`
-)
+
+
+def _joint(convention: str | None) -> Any:
+    """A joint of this convention: DH rows (a, alpha, d, theta) or explicit frames (origin, axis), never both.
+
+    ``None`` (no valid convention given) accepts either family, so that the convention's own error is
+    the one reported.
+    """
+    foreign = () if convention is None else _DH_KEYS if convention == frames.CONVENTION else _FRAME_KEYS
+    keys = [key for key in _JOINT_KEYS if key.name not in foreign]
+    parse_record, allowed = record(*keys), ", ".join(key.name for key in keys)
+
+    def parse(value: Any, path: tuple) -> Any:
+        try:
+            return parse_record(value, path)
+        except Invalid as exc:
+            name = exc.path[-1] if exc.at_key and exc.path[:-1] == path else None
+            if name not in foreign:
+                raise
+            if convention == frames.CONVENTION:
+                why = (f"{name!r} is a DH key (conventions standard and modified: {', '.join(_DH_KEYS)}); "
+                       "with convention 'frames' a joint is placed by origin and axis")
+            else:
+                why = (f"{name!r} is an explicit-frame key (convention frames: {', '.join(_FRAME_KEYS)}); "
+                       f"with convention {convention!r} a joint is placed by its DH row {', '.join(_DH_KEYS)}")
+            raise Invalid(exc.path, f"{why} (allowed: {allowed})", True) from None
+
+    return parse
+
+
+def _robot_spec(joint) -> Any:
+    return record(
+        Key("schema", choice(1), 1),
+        Key("name", text, None),
+        Key("source", text, ""),
+        Key("convention", choice(*CONVENTIONS)),
+        Key("gravity", vector(3), list(DEFAULT_GRAVITY)),
+        Key("joints", list_of(joint, 1, MAX_JOINTS)),
+        Key("states", list_of(_STATE, 0, MAX_STATES), []),
+        Key("tolerance", _TOLERANCE, None),  # for `rnea check`: every state of the file
+        Key("waypoints", list_of(_WAYPOINT, 2), None),  # for `rnea traj` / `rnea batch --traj`
+    )
+
+
+ROBOT_SPECS = {convention: _robot_spec(_joint(convention)) for convention in CONVENTIONS}
+ROBOT_SPEC = _robot_spec(_joint(None))  # when the convention is missing or wrong: its error is reported
 
 
 # --- from spec to model -------------------------------------------------------------------------
@@ -123,6 +182,7 @@ class State:
     link_loads: np.ndarray | None = None  # (n, 6) link axes
     expect: Expectation | None = None
     location: Location | None = None  # where the state stands in its file, for error messages
+    tau: np.ndarray | None = None  # (n,) when the state gives torques; qdd is then what they produce
 
 
 @dataclass(frozen=True, eq=False)
@@ -144,16 +204,23 @@ class Spec:
 
 
 def parse_spec(text: str, file: str = "<spec>", *, strict: bool = False) -> Spec:
-    doc = parse_yaml(text, file)
+    return spec_from_document(parse_yaml(text, file), Path(file).stem, strict=strict)
+
+
+def spec_from_document(doc: Document, default_name: str, *, strict: bool = False) -> Spec:
+    """Validate a document's data (parsed YAML, or what ``urdf.py`` builds from a URDF) into a Spec."""
     if not isinstance(doc.data, dict):
         raise doc.error((), f"a robot spec must be a mapping of keys to values; got {shorten(doc.data)}")
+    convention = doc.data.get("convention")
+    schema = ROBOT_SPECS.get(convention, ROBOT_SPEC) if isinstance(convention, str) else ROBOT_SPEC
     try:
-        spec = ROBOT_SPEC(doc.data, ())
+        spec = schema(doc.data, ())
     except Invalid as exc:
         raise doc.error(exc.path, exc.message, key=exc.at_key) from None
     found: list[SpecWarning] = []
-    robot = _build_robot(spec, doc, Path(file).stem, found, strict)
+    robot = _build_robot(spec, doc, default_name, found, strict)
     states = tuple(_build_state(spec.states[i], i, robot, doc) for i in range(len(spec.states)))
+    states = _accelerations(states, robot, doc)
     _unique([s.name for s in states], "states", doc)
     waypoints = _waypoints(spec.waypoints or [], robot, doc)
     return Spec(robot, states, tuple(found), doc, _tolerance(spec.tolerance), waypoints)
@@ -196,9 +263,14 @@ def _unique(names: list[str], section: str, doc: Document) -> None:
 
 def _build_robot(spec, doc: Document, default_name: str, found: list, strict: bool) -> Robot:
     _unique([j.name for j in spec.joints], "joints", doc)
-    rows = [(j.a, j.alpha, j.d, j.theta) for j in spec.joints]
+    if spec.convention == frames.CONVENTION:
+        rows = []
+        transforms = frames.chain_transforms([(j.origin.xyz, j.origin.rpy, j.axis) for j in spec.joints])
+    else:
+        rows = [(j.a, j.alpha, j.d, j.theta) for j in spec.joints]
+        transforms = dh.chain_transforms(spec.convention, rows)
     joints = []
-    for i, (js, (tree, post)) in enumerate(zip(spec.joints, dh.chain_transforms(spec.convention, rows))):
+    for i, (js, (tree, post)) in enumerate(zip(spec.joints, transforms)):
         inertia = js.inertia
         violation = triangle_violation(inertia)
         if violation:
@@ -217,6 +289,7 @@ def _build_robot(spec, doc: Document, default_name: str, found: list, strict: bo
                 inertia=frozen_array(R_post @ inertia @ R_post.T),
                 link_rotation=frozen_array(R_post),
                 link_translation=frozen_array(p_post),
+                drive=None if js.drive is None else Drive(**vars(js.drive)),
             )
         )
     return Robot(
@@ -231,6 +304,8 @@ def _build_robot(spec, doc: Document, default_name: str, found: list, strict: bo
 
 def _build_state(ss, index: int, robot: Robot, doc: Document) -> State:
     n, where = robot.n, ("states", index)
+    if ss.tau is not None and ss.qdd is not None:
+        raise doc.error(where + ("tau",), "give either 'qdd' or 'tau', not both (with 'tau' the accelerations are computed)", key=True)
     vectors = {}
     for key in ("q", "qd", "qdd"):
         values = getattr(ss, key)
@@ -250,7 +325,49 @@ def _build_state(ss, index: int, robot: Robot, doc: Document) -> State:
         qdd=vectors["qdd"],
         loads=frozen_array(tables["base"]) if ss.loads and tables["base"].any() else None,
         link_loads=frozen_array(tables["link"]) if ss.loads and tables["link"].any() else None,
+        tau=None if ss.tau is None else frozen_array(_per_joint(ss.tau, where + ("tau",), robot, doc)),
     )
+
+
+def _accelerations(states: tuple[State, ...], robot: Robot, doc: Document) -> tuple[State, ...]:
+    """States that give ``tau`` get ``qdd`` = the forward dynamics of those torques (with their loads)."""
+    given = [k for k, s in enumerate(states) if s.tau is not None]
+    if not given:
+        return states
+    import dataclasses
+
+    from numpy.linalg import LinAlgError
+
+    from .dynamics import forward_dynamics, mass_matrix
+
+    def solve(ks):
+        none = np.zeros((robot.n, 6))
+        pick = lambda key: np.array([getattr(states[k], key) for k in ks])  # noqa: E731
+        loads = [np.array([none if getattr(states[k], key) is None else getattr(states[k], key) for k in ks])
+                 for key in ("loads", "link_loads")]
+        return forward_dynamics(robot, pick("q"), pick("qd"), pick("tau"), loads=loads[0], link_loads=loads[1])
+
+    overflow = "the accelerations overflow double precision (use SI units and physically sensible values)"
+    with np.errstate(all="ignore"):  # overflow is reported below, per state
+        try:
+            qdd = solve(given)
+        except LinAlgError:
+            for k in given:  # the first state whose mass matrix is not positive definite
+                try:
+                    solve([k])
+                except LinAlgError:
+                    singular = ("the accelerations are undetermined: the mass matrix is singular in this state "
+                                "(a joint moves no mass)")
+                    finite = np.isfinite(mass_matrix(robot, states[k].q)).all()
+                    raise doc.error(("states", k, "tau"), singular if finite else overflow) from None
+            raise
+    for row, k in enumerate(given):
+        if not np.isfinite(qdd[row]).all():
+            raise doc.error(("states", k, "tau"), overflow)
+    out = list(states)
+    for row, k in enumerate(given):
+        out[k] = dataclasses.replace(states[k], qdd=frozen_array(qdd[row]))
+    return tuple(out)
 
 
 def _per_joint(values: list[float], path: tuple, robot: Robot, doc: Document) -> list[float]:

@@ -46,7 +46,7 @@ CASES = {
     "unknown key": (
         edit("    mass: 2\n", "    mas: 2\n"),
         "7:5: joints[0].mas: unknown key 'mas' (did you mean 'mass'? allowed: name, type, a, alpha, d, theta, "
-        "mass, com, inertia)",
+        "mass, com, inertia, drive)",
     ),
     "unknown top key": (
         GOOD + "gravty: [0, 0, -9.81]\n",
@@ -58,7 +58,7 @@ CASES = {
         edit("revolute", "revolut"),
         "5:11: joints[0].type: got 'revolut' (did you mean 'revolute'? allowed: 'revolute' or 'prismatic')",
     ),
-    "unknown convention": (edit("convention: standard", "convention: craig"), "2:13: convention: got 'craig' (allowed: 'standard' or 'modified')"),
+    "unknown convention": (edit("convention: standard", "convention: craig"), "2:13: convention: got 'craig' (allowed: 'standard' or 'modified' or 'frames')"),
     "boolean mass": (edit("mass: 2", "mass: yes"), f"7:11: joints[0].mass: expected {ALLOWED_EXPR}; got True"),
     "nan mass": (edit("mass: 2", "mass: .nan"), "7:11: joints[0].mass: must be a finite number; got nan"),
     "inf length": (edit("a: 1", "a: -.inf"), "6:8: joints[0].a: must be a finite number; got -inf"),

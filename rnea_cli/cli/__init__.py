@@ -49,10 +49,10 @@ def fail(error: SpecError) -> None:
     raise typer.Exit(EXIT_BAD_INPUT)
 
 
-def load(path, strict: bool):
-    from ..spec import load_spec
+def load(path, strict: bool, tip: str | None = None):
+    from ..urdf import load_any  # a .urdf file as URDF (its chain to tip), anything else as a YAML spec
 
-    spec = load_spec(path, strict=strict)
+    spec = load_any(path, strict=strict, tip=tip)
     for warning in spec.warnings:
         typer.echo(str(warning), err=True)
     return spec
@@ -77,4 +77,4 @@ def main() -> None:
     app()
 
 
-from . import solve, check  # noqa: E402,F401  (the commands register themselves on app)
+from . import solve, check, dynamics, batch, convert  # noqa: E402,F401  (the commands register themselves on app)

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from rich import box
 from rich.console import Console
 from rich.table import Table
 from rich.text import Text
@@ -27,11 +28,12 @@ def _number(value: float, digits: int) -> str:
     return text[1:] if text.startswith("-") and float(text) == 0 else text  # no "-0.0000"
 
 
-def torque_tables(console: Console, robot: Robot, results: list[StateResult], digits: int | None) -> None:
+def torque_tables(console: Console, robot: Robot, results: list[StateResult], digits: int | None, motor=None) -> None:
+    """``motor``: (N, n) motor-side torques with gravity (drives.py), an extra column; None: no drives."""
     digits = TABLE_DIGITS if digits is None else digits
     g = robot.gravity
     console.print(Text(f"{robot.name}", style="bold"), Text(f"  gravity {_vector(g, 3)} m/s²", style="dim"), soft_wrap=True)
-    for result in results:
+    for k, result in enumerate(results):
         state = result.state
         console.print()
         console.print(Text(f"State {state.name}", style="bold cyan"), soft_wrap=True)
@@ -44,6 +46,8 @@ def torque_tables(console: Console, robot: Robot, results: list[StateResult], di
             table.add_column(heading, overflow="fold")
         for heading in ("τ without gravity", "τ with gravity", "gravity share"):
             table.add_column(heading, justify="right", overflow="fold")  # fold, never cut a number
+        if motor is not None:
+            table.add_column("motor τ_m (N·m)", justify="right", overflow="fold")
         for i, joint in enumerate(robot.joints):
             share = result.gravity[i] - result.no_gravity[i]
             table.add_row(
@@ -51,6 +55,7 @@ def torque_tables(console: Console, robot: Robot, results: list[StateResult], di
                 joint.kind.name,
                 joint.kind.effort_unit,
                 *(_number(v, digits) for v in (result.no_gravity[i], result.gravity[i], share)),
+                *([] if motor is None else [_number(motor[k][i], digits)]),
             )
         console.print(table)
 
@@ -118,3 +123,100 @@ def check_summary(console: Console, reports, errors) -> None:
         line += f"; {unchecked} state{'s' if unchecked != 1 else ''} unchecked"
     style = "green" if passed == len(reports) and not errors else "bold red"
     console.print(Text(line, style=style), soft_wrap=True)
+
+
+# --- dynamics beyond τ: rnea terms, rnea fd (cli/dynamics.py) ------------------------------------
+
+def acceleration_unit(joint) -> str:
+    return f"{joint.kind.variable_unit}/s²"
+
+
+def _robot_line(console: Console, robot: Robot) -> None:
+    console.print(Text(f"{robot.name}", style="bold"), Text(f"  gravity {_vector(robot.gravity, 3)} m/s²", style="dim"), soft_wrap=True)
+
+
+def _state_lines(console: Console, state, rows, digits: int) -> None:
+    console.print()
+    console.print(Text(f"State {state.name}", style="bold cyan"), soft_wrap=True)
+    for label, values in rows:
+        console.print(f"  {label} = {_vector(values, digits)}", soft_wrap=True)
+    if state.loads is not None or state.link_loads is not None:
+        console.print("  external loads applied (see the spec)")
+
+
+def _mass_matrix_unit(robot: Robot) -> str:
+    kinds = {joint.kind.is_revolute for joint in robot.joints}
+    if kinds == {True}:
+        return "kg·m²"
+    if kinds == {False}:
+        return "kg"
+    return "kg·m² (revolute rows and columns), kg·m (mixed), kg (prismatic)"
+
+
+def terms_tables(console: Console, robot: Robot, states, terms, digits: int | None) -> None:
+    """Per state: M(q) as a matrix, then τ = M q̈ + C q̇ + g (+ loads) term by term against RNEA's τ."""
+    digits = TABLE_DIGITS if digits is None else digits
+    _robot_line(console, robot)
+    with_loads = bool(np.any(terms.loads != 0))
+    for k, state in enumerate(states):
+        rows = [("q", state.q), ("q̇", state.qd)]
+        rows += [("q̈", state.qdd)] if state.tau is None else [("τ", state.tau), ("q̈ (from τ)", state.qdd)]
+        _state_lines(console, state, rows, digits)
+        console.print(f"  M(q), {_mass_matrix_unit(robot)}:", soft_wrap=True)
+        matrix = Table(header_style="bold")
+        matrix.add_column("", style="bold", overflow="fold")
+        for joint in robot.joints:
+            matrix.add_column(joint.name, justify="right", overflow="fold")
+        for i, joint in enumerate(robot.joints):
+            matrix.add_row(joint.name, *(_number(v, digits) for v in terms.M[k, i]))
+        console.print(matrix)
+        table = Table(header_style="bold")
+        for heading in ("joint", "unit"):
+            table.add_column(heading, overflow="fold")
+        headings = ["M q̈", "C q̇", "g", *(["loads"] if with_loads else []), "sum", "τ (RNEA)"]
+        for heading in headings:
+            table.add_column(heading, justify="right", overflow="fold")
+        for i, joint in enumerate(robot.joints):
+            values = [terms.inertial[k, i], terms.coriolis[k, i], terms.gravity[k, i]]
+            values += [terms.loads[k, i]] if with_loads else []
+            values += [terms.sum[k, i], terms.tau[k, i]]
+            table.add_row(joint.name, joint.kind.effort_unit, *(_number(v, digits) for v in values))
+        console.print(table)
+
+
+def fd_tables(console: Console, robot: Robot, states, qdd, digits: int | None) -> None:
+    """Per state: the torques given and the accelerations they produce."""
+    digits = TABLE_DIGITS if digits is None else digits
+    _robot_line(console, robot)
+    for k, state in enumerate(states):
+        _state_lines(console, state, [("q", state.q), ("q̇", state.qd)], digits)
+        table = Table(header_style="bold")
+        for heading in ("joint", "type"):
+            table.add_column(heading, overflow="fold")
+        table.add_column("τ", justify="right", overflow="fold")
+        table.add_column("unit", overflow="fold")
+        table.add_column("q̈", justify="right", overflow="fold")
+        table.add_column("unit", overflow="fold")
+        for i, joint in enumerate(robot.joints):
+            table.add_row(joint.name, joint.kind.name, _number(state.tau[i], digits), joint.kind.effort_unit,
+                          _number(qdd[k, i], digits), acceleration_unit(joint))
+        console.print(table)
+
+
+def wrench_tables(console: Console, robot: Robot, results: list[StateResult], wrenches, digits: int | None) -> None:
+    """Per state: the force (N) and moment (N·m) link i−1 exerts on link i, with gravity, about the
+    joint's origin, in base axes and in link frame i's axes (dynamics.JointWrenches)."""
+    digits = TABLE_DIGITS if digits is None else digits
+    for k, result in enumerate(results):
+        console.print()
+        console.print(Text(f"State {result.state.name}: joint reactions, with gravity", style="bold cyan"), soft_wrap=True)
+        console.print(Text("  link i−1 on link i through joint i; moments about the joint's origin", style="dim"))
+        table = Table(header_style="bold", box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False)  # fits 80 columns
+        for heading in ("joint", "axes"):
+            table.add_column(heading, overflow="fold")
+        for heading in ("Fx (N)", "Fy (N)", "Fz (N)", "Mx (N·m)", "My (N·m)", "Mz (N·m)"):
+            table.add_column(heading, justify="right", overflow="fold", min_width=len(heading))  # never cut a number
+        for i, joint in enumerate(robot.joints):
+            for axes, values in (("base", wrenches.base[k, i]), ("link", wrenches.link[k, i])):
+                table.add_row(joint.name if axes == "base" else "", axes, *(_number(v, digits) for v in values))
+        console.print(table)

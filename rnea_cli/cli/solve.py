@@ -3,49 +3,119 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
+from typing import Annotated, Optional
 
-from ..errors import SpecError
+import typer
+
+from ..errors import Location, SpecError
 from . import app, fail, load, select
+from .dynamics import WrenchesOpt, motor_columns, state_wrenches
 from .options import CsvOpt, DigitsOpt, Format, FormatOpt, SpecArg, StateOpt, StrictOpt
+
+
+TipOpt = Annotated[  # (also for rnea convert)
+    Optional[str],
+    typer.Option(
+        "--tip", metavar="LINK", show_default=False,
+        help="URDF only: use the chain from the root link to this link (needed when the robot branches).",
+    ),
+]
+_COLUMNS = "columns q1..qn or q_<joint name>, optional qd… and qdd…, as for rnea batch"
+StatesOpt = Annotated[
+    Optional[Path],
+    typer.Option("--states", metavar="STATES.csv", show_default=False,
+                 help=f"Evaluate the rows of this table instead of the spec's states ({_COLUMNS}; a 'name' column names them)."),
+]
+
+
+def _with_table_states(spec, path: Path):
+    """The spec with its states replaced by the rows of a states table (read by ``rnea batch``'s reader)."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from ..spec import State
+    from ..stream import open_states
+
+    found = []
+    with open_states(path, spec.robot) as table:
+        name_column = next((k for k, name in enumerate(table.names) if name.strip() == "name"), None)
+        for chunk in table.chunks():
+            names = None if name_column is None else [str(x) for x in chunk.passthrough[name_column]]
+            for k in range(len(chunk)):
+                q, qd, qdd = (np.array(a[k]) for a in (chunk.q, chunk.qd, chunk.qdd))
+                for a in (q, qd, qdd):
+                    a.setflags(write=False)
+                found.append(State(name=names[k] if names else str(chunk.start + k + 1), q=q, qd=qd, qdd=qdd))
+    if not found:
+        raise SpecError(Location(str(path)), f"no rows: the table has a header but no states ({_COLUMNS})")
+    seen: set[str] = set()
+    for s in found:
+        if s.name in seen:
+            raise SpecError(Location(str(path)), f"two rows are named {s.name!r} (names in the 'name' column must be unique)", "name")
+        seen.add(s.name)
+    return replace(spec, states=tuple(found))
 
 
 @app.command()
 def solve(
     spec_path: SpecArg,
     state: StateOpt = None,
+    states: StatesOpt = None,
+    tip: TipOpt = None,
     format: FormatOpt = Format.table,
     csv: CsvOpt = None,
     digits: DigitsOpt = None,
     strict: StrictOpt = False,
+    wrenches: WrenchesOpt = False,
 ) -> None:
     """Joint torques (N·m) and forces (N) of every listed state, without and with gravity."""
     from .. import output
     from ..solve import solve_states
 
     try:
-        spec = load(spec_path, strict)
+        spec = load(spec_path, strict, tip)
+        if states is not None:
+            spec = _with_table_states(spec, states)
+        elif not spec.states and spec.robot.convention == "frames" and Path(spec_path).suffix.lower() == ".urdf":
+            raise SpecError(Location(str(spec_path)), f"a URDF has no states: give them with --states STATES.csv ({_COLUMNS})")
         results = solve_states(spec.robot, select(spec, state, spec_path))
+        motor = motor_columns(spec.robot, results)  # None unless the spec declares a drive
+        reactions = state_wrenches(spec.robot, results) if wrenches else None
         if csv is not None:
-            output.write_atomic(csv, output.results_csv(spec.robot, results, digits))
+            output.write_atomic(csv, _csv_text(output, spec.robot, results, motor, reactions, digits))
     except SpecError as error:
         fail(error)
     if format is Format.csv:
-        sys.stdout.write(output.results_csv(spec.robot, results, digits))
+        sys.stdout.write(_csv_text(output, spec.robot, results, motor, reactions, digits))
     elif format is Format.json:
-        sys.stdout.write(output.results_json(spec.robot, results, digits))
+        if motor is None and reactions is None:
+            sys.stdout.write(output.results_json(spec.robot, results, digits))
+        else:
+            sys.stdout.write(output.extended_results_json(spec.robot, results, motor, reactions, digits))
     else:
         from rich.console import Console
 
-        from .render import torque_tables
+        from .render import torque_tables, wrench_tables
 
-        torque_tables(Console(file=sys.stdout), spec.robot, results, digits)
+        console = Console(file=sys.stdout)
+        torque_tables(console, spec.robot, results, digits, None if motor is None else motor[1])
+        if reactions is not None:
+            wrench_tables(console, spec.robot, results, reactions, digits)
+
+
+def _csv_text(output, robot, results, motor, reactions, digits) -> str:
+    if motor is None and reactions is None:
+        return output.results_csv(robot, results, digits)
+    return output.extended_results_csv(robot, results, motor, reactions, digits)
 
 
 @app.command()
-def validate(spec_path: SpecArg, strict: StrictOpt = False) -> None:
+def validate(spec_path: SpecArg, tip: TipOpt = None, strict: StrictOpt = False) -> None:
     """Check a spec and summarise its chain (joints, DH rows, masses) without computing anything."""
     try:
-        spec = load(spec_path, strict)
+        spec = load(spec_path, strict, tip)
     except SpecError as error:
         fail(error)
     from rich.console import Console
