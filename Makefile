@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 BENCH_STAMP := $(VENV)/.installed-bench
 
-.PHONY: run test check bench bench-quick clean
+.PHONY: run test check fuzz bench bench-quick clean
 
 run: $(STAMP)
 	$(BIN)/rnea solve robots/rrr.yaml
@@ -19,6 +19,10 @@ test: $(STAMP)
 check: $(STAMP)
 	mkdir -p build
 	$(BIN)/rnea check robots/*.yaml --junit build/junit-robots.xml
+
+# The fuzz suites with many random examples (docs/reliability.md).
+fuzz: $(STAMP)
+	HYPOTHESIS_PROFILE=fuzz $(BIN)/python -m pytest tests/test_fuzz_spec.py tests/test_fuzz_readers.py
 
 # Full benchmark (minutes): rnea_cli vs Pinocchio and the Robotics Toolbox, N = 1 … 1 000 000;
 # writes bench/results/results.md, results.json and rnea_bench.png.
