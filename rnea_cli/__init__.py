@@ -1,29 +1,43 @@
 """rnea: robot inverse dynamics with the Recursive Newton–Euler Algorithm.
 
-The library: ``load_robot`` / ``load_spec`` read a YAML spec into an immutable :class:`Robot`;
-``rnea`` computes joint torques for one state or a batch of states. It never imports typer or rich.
+The library: ``load_robot`` / ``load_spec`` read a YAML spec (``load_urdf`` a URDF, ``load_any``
+either) into an immutable :class:`Robot`; ``rnea`` computes joint torques for one state or a batch
+of states; ``dynamics`` gives the other terms of the equation of motion. It never imports typer or
+rich. Names are imported on first use, so that a command pays only for what it uses.
 """
 
-from .drives import Drive, motor_torques
-from .dynamics import (
-    JointWrenches, bias_torques, coriolis_matrix, forward_dynamics, gravity_torques, joint_wrenches, kinetic_energy,
-    mass_matrix, potential_energy, total_energy,
-)
-from .engine import rnea
-from .errors import Location, SpecError, SpecWarning
-from .model import Joint, Robot
-from .solve import StateResult, solve_states
-from .spec import Spec, State, load_robot, load_spec, parse_spec
-from .urdf import load_any, load_urdf, parse_urdf
+from __future__ import annotations
 
-__all__ = [
-    "Joint", "Location", "Robot", "Spec", "SpecError", "SpecWarning", "State", "StateResult",
-    "load_robot", "load_spec", "parse_spec", "rnea", "solve_states",
-    # dynamics beyond τ (dynamics.py, drives.py; integration: rnea_cli.simulate.simulate)
-    "Drive", "JointWrenches", "bias_torques", "coriolis_matrix", "forward_dynamics", "gravity_torques",
-    "joint_wrenches", "kinetic_energy",
-    "mass_matrix", "motor_torques", "potential_energy", "total_energy",
-    # URDF input (urdf.py): a .urdf file's serial chain as a Spec; load_any picks by suffix
-    "load_any", "load_urdf", "parse_urdf",
-]
+import importlib
+
+_WHERE = {
+    # model, reading, torques
+    "Joint": "model", "Robot": "model",
+    "Location": "errors", "SpecError": "errors", "SpecWarning": "errors",
+    "Spec": "spec", "State": "spec", "load_robot": "spec", "load_spec": "spec", "parse_spec": "spec",
+    "rnea": "engine",
+    "StateResult": "solve", "solve_states": "solve",
+    # dynamics beyond τ (integration: rnea_cli.simulate.simulate)
+    "Drive": "drives", "motor_torques": "drives",
+    "JointWrenches": "dynamics", "bias_torques": "dynamics", "coriolis_matrix": "dynamics",
+    "forward_dynamics": "dynamics", "gravity_torques": "dynamics", "joint_wrenches": "dynamics",
+    "kinetic_energy": "dynamics", "mass_matrix": "dynamics", "potential_energy": "dynamics",
+    "total_energy": "dynamics",
+    # URDF input: a .urdf file's serial chain as a Spec; load_any picks by suffix
+    "load_any": "urdf", "load_urdf": "urdf", "parse_urdf": "urdf",
+}
+__all__ = sorted(_WHERE)
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str):
+    module = _WHERE.get(name)
+    if module is None:
+        raise AttributeError(f"module 'rnea_cli' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -13,7 +13,7 @@ import typer
 
 from ..errors import Location, SpecError
 from . import app, fail, load
-from .options import DigitsOpt, SpecArg, StrictOpt
+from .options import DigitsOpt, SpecArg, StrictOpt, TipOpt
 
 DEFAULT_RATE = 1000.0
 EXIT_INTERRUPTED = 130
@@ -71,6 +71,7 @@ def batch(
     rate: RateOpt = None,
     quiet: QuietOpt = False,
     chunk_rows: ChunkOpt = None,
+    tip: TipOpt = None,
     strict: StrictOpt = False,
 ) -> None:
     """Torques of every row of a joint-states table, streamed in chunks (any length, bounded memory).
@@ -84,7 +85,7 @@ def batch(
     torques = "both" if both else "no_gravity" if no_gravity else "gravity"
     try:
         _check_batch_options(states, traj, output, summary, no_gravity, both, via, profile, rate, plot)
-        spec = load(spec_path, strict)
+        spec = load(spec_path, strict, tip)
         if traj:
             source = _trajectory_source(spec, spec_path, via, profile, rate, chunk_rows)
         else:
@@ -113,6 +114,7 @@ def traj(
     rate: RateOpt = None,
     digits: DigitsOpt = None,
     quiet: QuietOpt = False,
+    tip: TipOpt = None,
     strict: StrictOpt = False,
 ) -> None:
     """A joint trajectory through waypoints, to feed 'rnea batch': columns t, q1..qn, qd1..qdn, qdd1..qdn.
@@ -125,7 +127,7 @@ def traj(
     try:
         if str(output) != "-":
             _early_table_checks(output)
-        spec = load(spec_path, strict)
+        spec = load(spec_path, strict, tip)
         source = _trajectory_source(spec, spec_path, via, profile, rate, None)
         with _progress_bar(quiet, output.name) as progress:
             rows = write_table(source, output, digits=digits, progress=progress)

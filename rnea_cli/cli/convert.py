@@ -10,8 +10,7 @@ import typer
 
 from ..errors import SpecError
 from . import app, fail
-from .options import StrictOpt
-from .solve import TipOpt
+from .options import StrictOpt, TipOpt
 
 RobotArg = Annotated[
     Path,

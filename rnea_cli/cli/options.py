@@ -15,7 +15,7 @@ class Format(str, Enum):
     json = "json"
 
 
-SpecArg = Annotated[Path, typer.Argument(metavar="ROBOT.yaml", help="Robot spec (YAML).", show_default=False)]
+SpecArg = Annotated[Path, typer.Argument(metavar="ROBOT.yaml", help="Robot spec (YAML), or a URDF file (.urdf).", show_default=False)]
 FormatOpt = Annotated[Format, typer.Option("--format", "-f", help="Output on stdout: rich tables, CSV or JSON.")]
 CsvOpt = Annotated[
     Optional[Path], typer.Option("--csv", help="Also write the results as CSV to this file (atomically).")
@@ -40,4 +40,12 @@ AbsOpt = Annotated[
 ]
 RelOpt = Annotated[
     Optional[float], typer.Option("--rel", min=0, help="Relative tolerance (overrides the spec's).", show_default=False)
+]
+
+TipOpt = Annotated[
+    Optional[str],
+    typer.Option(
+        "--tip", metavar="LINK", show_default=False,
+        help="URDF only: use the chain from the root link to this link (needed when the robot branches).",
+    ),
 ]

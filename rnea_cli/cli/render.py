@@ -60,22 +60,56 @@ def torque_tables(console: Console, robot: Robot, results: list[StateResult], di
         console.print(table)
 
 
+def _com_in_link(joint) -> str:
+    com_link = joint.link_rotation.T @ (joint.com - joint.link_translation)
+    return ", ".join(f"{c:g}" for c in np.round(com_link, 12) + 0.0)
+
+
+def _dh_table(robot: Robot) -> Table:
+    table = Table(header_style="bold", caption="lengths in m (CoM in the link frame), angles in degrees, mass in kg")
+    for heading in ("#", "joint", "type", "a", "α", "d", "θ", "mass", "CoM"):
+        table.add_column(heading, justify="left" if heading in ("joint", "type", "CoM") else "right")
+    for i, (joint, row) in enumerate(zip(robot.joints, robot.dh), start=1):
+        table.add_row(
+            str(i), joint.name, joint.kind.name,
+            f"{row.a:g}", f"{math.degrees(row.alpha):g}", f"{row.d:g}", f"{math.degrees(row.theta):g}",
+            f"{joint.mass:g}", _com_in_link(joint),
+        )
+    return table
+
+
+def _frames_table(spec) -> Table:
+    """Explicit frames as the spec (or URDF) gave them: origin xyz, rpy and axis per joint."""
+    table = Table(header_style="bold", caption="origin xyz in m and rpy in rad (parent link → joint), axis in the joint frame, mass in kg, CoM in m")
+    for heading in ("#", "joint", "type", "xyz", "rpy", "axis", "mass", "CoM"):
+        table.add_column(heading, justify="right" if heading in ("#", "mass") else "left", overflow="fold")
+    raw = spec.document.data.get("joints", []) if isinstance(spec.document.data, dict) else []
+    for i, joint in enumerate(spec.robot.joints):
+        given = raw[i] if i < len(raw) and isinstance(raw[i], dict) else {}
+        origin = given.get("origin") or {}
+        table.add_row(
+            str(i + 1), joint.name, joint.kind.name,
+            _given(origin.get("xyz", [0, 0, 0])), _given(origin.get("rpy", [0, 0, 0])), _given(given.get("axis", [0, 0, 1])),
+            f"{joint.mass:g}", _com_in_link(joint),
+        )
+    return table
+
+
+def _given(values) -> str:
+    return ", ".join(f"{v:g}" if isinstance(v, (int, float)) else str(v) for v in values)
+
+
 def chain_summary(console: Console, spec_path: str, spec) -> None:
     robot = spec.robot
     console.print(Text(robot.name, style="bold"), soft_wrap=True)
     if robot.source:
         console.print(Text(f"source: {robot.source}", style="dim"), soft_wrap=True)
-    console.print(f"convention: {robot.convention} DH    gravity: {_vector(robot.gravity, 3)} m/s²")
-    table = Table(header_style="bold", caption="lengths in m (CoM in the link frame), angles in degrees, mass in kg")
-    for heading in ("#", "joint", "type", "a", "α", "d", "θ", "mass", "CoM"):
-        table.add_column(heading, justify="left" if heading in ("joint", "type", "CoM") else "right")
-    for i, (joint, row) in enumerate(zip(robot.joints, robot.dh), start=1):
-        com_link = joint.link_rotation.T @ (joint.com - joint.link_translation)
-        table.add_row(
-            str(i), joint.name, joint.kind.name,
-            f"{row.a:g}", f"{math.degrees(row.alpha):g}", f"{row.d:g}", f"{math.degrees(row.theta):g}",
-            f"{joint.mass:g}", ", ".join(f"{c:g}" for c in np.round(com_link, 12) + 0.0),
-        )
+    if robot.convention == "frames":
+        console.print(f"convention: explicit joint frames    gravity: {_vector(robot.gravity, 3)} m/s²")
+        table = _frames_table(spec)
+    else:
+        console.print(f"convention: {robot.convention} DH    gravity: {_vector(robot.gravity, 3)} m/s²")
+        table = _dh_table(robot)
     console.print(table)
     names = ", ".join(s.name for s in spec.states) or "none"
     console.print(f"states: {len(spec.states)} ({names})")

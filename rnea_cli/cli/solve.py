@@ -11,16 +11,9 @@ import typer
 from ..errors import Location, SpecError
 from . import app, fail, load, select
 from .dynamics import WrenchesOpt, motor_columns, state_wrenches
-from .options import CsvOpt, DigitsOpt, Format, FormatOpt, SpecArg, StateOpt, StrictOpt
+from .options import CsvOpt, DigitsOpt, Format, FormatOpt, SpecArg, StateOpt, StrictOpt, TipOpt
 
 
-TipOpt = Annotated[  # (also for rnea convert)
-    Optional[str],
-    typer.Option(
-        "--tip", metavar="LINK", show_default=False,
-        help="URDF only: use the chain from the root link to this link (needed when the robot branches).",
-    ),
-]
 _COLUMNS = "columns q1..qn or q_<joint name>, optional qd… and qdd…, as for rnea batch"
 StatesOpt = Annotated[
     Optional[Path],
