@@ -32,6 +32,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
+from . import files
 from .errors import Location, SpecError, shorten
 from .model import Robot
 from .schema import suggest
@@ -169,17 +170,10 @@ def open_text(path: str | Path) -> tuple[TextIO, str, int | None]:
     options = dict(encoding="utf-8-sig", errors="surrogateescape", newline="")
     if str(path) == "-":
         return io.TextIOWrapper(sys.stdin.buffer, **options), STDIN, None
-    name = str(path)
-    try:
+    with files.input_errors(path):
         stream = open(path, **options)  # noqa: SIM115 (closed by the reader)
         size = os.fstat(stream.fileno()).st_size
-    except FileNotFoundError:
-        raise SpecError(Location(name), "no such file") from None
-    except IsADirectoryError:
-        raise SpecError(Location(name), "is a directory, not a file") from None
-    except OSError as exc:
-        raise SpecError(Location(name), f"cannot read: {exc.strerror}") from None
-    return stream, name, size
+    return stream, str(path), size
 
 
 class CsvStates:

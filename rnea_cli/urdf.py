@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from . import frames
+from . import files
 from .errors import Location, SpecError, SpecWarning
 from .inertia import inertia_problem
 from .schema import suggest
@@ -128,20 +129,7 @@ def _xml_tree(data: bytes, file: str) -> Element:
 
 
 def _read_bytes(path: str | Path) -> bytes:
-    name = str(path)
-    try:
-        size = Path(path).stat().st_size
-        if size > MAX_BYTES:
-            raise SpecError(Location(name), f"file is {size} bytes; a URDF may be at most {MAX_BYTES} bytes")
-        return Path(path).read_bytes()
-    except SpecError:
-        raise
-    except FileNotFoundError:
-        raise SpecError(Location(name), "no such file") from None
-    except IsADirectoryError:
-        raise SpecError(Location(name), "is a directory, not a file") from None
-    except OSError as exc:
-        raise SpecError(Location(name), f"cannot read: {exc.strerror}") from None
+    return files.read_bytes(path, MAX_BYTES, "a URDF")
 
 
 # --- the URDF's links and joints ----------------------------------------------------------------

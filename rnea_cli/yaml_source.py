@@ -13,6 +13,7 @@ from pathlib import Path
 
 import yaml
 
+from . import files
 from .errors import Location, SpecError
 
 Path_ = tuple  # a path into the document: ('joints', 2, 'mass')
@@ -145,20 +146,4 @@ def _reader_error(exc: yaml.reader.ReaderError, text: str, file: str) -> SpecErr
 
 
 def read_text(path: str | Path, max_bytes: int = MAX_BYTES, what: str = "a spec") -> str:
-    """Read a UTF-8 input file, refusing what is not a sane text file, with the user's own path in errors."""
-    name = str(path)
-    try:
-        size = Path(path).stat().st_size
-        if size > max_bytes:
-            raise SpecError(Location(name), f"file is {size} bytes; {what} may be at most {max_bytes} bytes")
-        return Path(path).read_text(encoding="utf-8")
-    except SpecError:
-        raise
-    except FileNotFoundError:
-        raise SpecError(Location(name), "no such file") from None
-    except IsADirectoryError:
-        raise SpecError(Location(name), "is a directory, not a file") from None
-    except UnicodeDecodeError as exc:
-        raise SpecError(Location(name), f"not UTF-8 text (byte {exc.start})") from None
-    except OSError as exc:
-        raise SpecError(Location(name), f"cannot read: {exc.strerror}") from None
+    return files.read_text(path, max_bytes, what)
