@@ -10,8 +10,10 @@ within an ulp or two of libm for |q| < 1e5 rad; larger angles take libm's ``sin`
 The kernel releases the GIL, so batches are split over threads (both cores by default). numba is
 imported only when this module is, and ``engine.py`` imports it only for batches large enough to be
 worth it (or when asked to), so ``import rnea_cli`` stays cheap. The generated source is written to
-a cache folder (``$RNEA_CACHE_DIR``, default ``~/.cache/rnea``) and compiled with numba's on-disk
-cache, so a robot is compiled once per machine (seconds), then loaded in milliseconds.
+a cache folder and compiled with numba's on-disk cache. Name the folder with ``$RNEA_CACHE_DIR`` and a
+robot is compiled once per machine (seconds), then loaded in milliseconds; without it the folder is
+private to the process and removed at exit (the tool writes no file the user did not name), so
+each process compiles again.
 """
 
 from __future__ import annotations
@@ -122,12 +124,24 @@ def kernel_source(program: Program, n: int, per_state: tuple[bool, ...]) -> str:
     return "\n".join(header + lines) + "\n"
 
 
+_private: Path | None = None
+
+
 def cache_dir() -> Path:
+    """Where kernels are kept: ``$RNEA_CACHE_DIR`` if the user names one (kept across runs), else a
+    private temporary folder removed when the process exits — the tool writes no file the user did
+    not name, at the price of compiling again in each process."""
+    global _private
     base = os.environ.get("RNEA_CACHE_DIR")
     if base:
         return Path(base)
-    xdg = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(xdg) / "rnea"
+    if _private is None:
+        import atexit
+        import shutil
+
+        _private = Path(tempfile.mkdtemp(prefix="rnea-kernels-"))
+        atexit.register(shutil.rmtree, _private, ignore_errors=True)
+    return _private
 
 
 def _load(source: str):
@@ -142,8 +156,9 @@ def _load(source: str):
         return sys.modules[name].kernel
     try:
         path = _write(cache_dir(), name, source)
-    except OSError:
-        path = _write(Path(tempfile.mkdtemp(prefix="rnea-kernels-")), name, source)
+    except OSError:  # the named cache folder is not writable: fall back to the private one
+        os.environ.pop("RNEA_CACHE_DIR", None)
+        path = _write(cache_dir(), name, source)
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)

@@ -12,9 +12,7 @@ FORBIDDEN_ATTRIBUTES = {
     ("yaml", "Loader"), ("yaml", "UnsafeLoader"), ("yaml", "FullLoader"),
     ("pickle", "load"), ("pickle", "loads"), ("marshal", "loads"),
 }
-# The numba engine (jit.py, optional) compiles a kernel generated from the robot's numbers only (no
-# text from the input reaches it); with no writable cache it compiles that source in memory.
-ALLOWED_CALLS = {("jit.py", "exec"), ("jit.py", "compile")}
+ALLOWED_CALLS: set[tuple[str, str]] = set()  # (module, call) exceptions: none
 XML_READERS = {"parse", "fromstring", "iterparse", "XMLParser", "XML", "fromstringlist"}
 
 
@@ -63,3 +61,28 @@ def test_the_checker_would_notice(tmp_path):
     tree = ast.parse("import yaml, xml.etree.ElementTree as ET\nyaml.load(x)\neval(y)\nET.parse(z)\n")
     names = [getattr(n, "attr", getattr(n, "id", None)) for n in ast.walk(tree)]
     assert "load" in names and "eval" in names and "parse" in names
+
+
+def test_the_numba_engine_leaves_no_file_the_user_did_not_name(tmp_path):
+    """Without RNEA_CACHE_DIR, compiled kernels live in a private folder that is gone at exit."""
+    import os
+    import subprocess
+    import sys
+
+    pytest = __import__("pytest")
+    pytest.importorskip("numba")
+    robots = Path(__file__).resolve().parent.parent / "robots"
+    code = (
+        "import sys, numpy as np, rnea_cli\n"
+        "from rnea_cli import jit\n"
+        f"robot = rnea_cli.load_spec({str(robots / 'rrr.yaml')!r}).robot\n"
+        "rnea_cli.rnea(robot, np.zeros((8, 3)), engine='numba')\n"
+        "print(jit.cache_dir())\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("RNEA_CACHE_DIR", "XDG_CACHE_HOME")}
+    env.update(HOME=str(tmp_path), TMPDIR=str(tmp_path))
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    private = Path(done.stdout.strip())
+    assert private.parent == tmp_path and not private.exists()
+    assert list(tmp_path.iterdir()) == []
