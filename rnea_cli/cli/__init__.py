@@ -6,6 +6,7 @@ Each command lives in its own module of this package and registers itself on ``a
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from typing import Any
 
 import typer
@@ -71,6 +72,18 @@ def select(spec, names: list[str] | None, path) -> list:
             Location("--state"), f"no state named {unknown[0]!r} in {path} (allowed: {', '.join(by_name)})"
         )
     return [by_name[name] for name in names]
+
+
+def emit(format, *, csv: Callable[[], str], json: Callable[[], str], table: Callable[[Any], None]) -> None:
+    """A command's results on stdout in the chosen format: CSV and JSON as plain text, tables via rich."""
+    if format.value == "csv":
+        sys.stdout.write(csv())
+    elif format.value == "json":
+        sys.stdout.write(json())
+    else:
+        from rich.console import Console  # only when a table is drawn: start-up time
+
+        table(Console(file=sys.stdout))
 
 
 def main() -> None:

@@ -9,7 +9,7 @@ from typing import Annotated, Optional
 import typer
 
 from ..errors import Location, SpecError
-from . import EXIT_BAD_INPUT, app, fail, load, select
+from . import EXIT_BAD_INPUT, app, emit, fail, load, select
 from .options import AbsOpt, Format, FormatOpt, RelOpt, StrictOpt
 
 EXIT_MISMATCH = 1
@@ -71,21 +71,16 @@ def check(
             typer.echo(str(error), err=True)
             errors.append((str(path), str(error)))
 
-    if format is Format.json:
-        sys.stdout.write(output.check_json(reports, errors))
-    elif format is Format.csv:
-        sys.stdout.write(output.check_csv(reports))
-    else:
-        from rich.console import Console
-
+    def draw(console) -> None:
         from .render import check_report, check_summary
 
-        console = Console(file=sys.stdout)
         for report in reports:
             check_report(console, report)
         for file, message in errors:
             console.print(f"ERROR {message}", style="bold red", markup=False, highlight=False)
         check_summary(console, reports, errors)
+
+    emit(format, csv=lambda: output.check_csv(reports), json=lambda: output.check_json(reports, errors), table=draw)
     if junit is not None:
         from ..junit import junit_xml
 

@@ -11,7 +11,7 @@ from typing import Annotated
 import typer
 
 from ..errors import Location, SpecError
-from . import app, fail, load, select
+from . import app, emit, fail, load, select
 from .options import DigitsOpt, Format, FormatOpt, SpecArg, StateOpt, StrictOpt
 
 
@@ -82,16 +82,13 @@ def terms(
             _ensure_finite(spec.robot, states, values, what)
     except SpecError as error:
         fail(error)
-    if format is Format.csv:
-        sys.stdout.write(output.terms_csv(spec.robot, states, result, digits))
-    elif format is Format.json:
-        sys.stdout.write(output.terms_json(spec.robot, states, result, digits))
-    else:
-        from rich.console import Console
-
+    def draw(console) -> None:
         from .render import terms_tables
 
-        terms_tables(Console(file=sys.stdout), spec.robot, states, result, digits)
+        terms_tables(console, spec.robot, states, result, digits)
+
+    emit(format, csv=lambda: output.terms_csv(spec.robot, states, result, digits),
+         json=lambda: output.terms_json(spec.robot, states, result, digits), table=draw)
 
 
 def _tau_states(spec, names: list[str] | None, path) -> list:
@@ -130,16 +127,13 @@ def fd(
     except SpecError as error:
         fail(error)
     qdd = np.array([s.qdd for s in states])
-    if format is Format.csv:
-        sys.stdout.write(output.fd_csv(spec.robot, states, qdd, digits))
-    elif format is Format.json:
-        sys.stdout.write(output.fd_json(spec.robot, states, qdd, digits))
-    else:
-        from rich.console import Console
-
+    def draw(console) -> None:
         from .render import fd_tables
 
-        fd_tables(Console(file=sys.stdout), spec.robot, states, qdd, digits)
+        fd_tables(console, spec.robot, states, qdd, digits)
+
+    emit(format, csv=lambda: output.fd_csv(spec.robot, states, qdd, digits),
+         json=lambda: output.fd_json(spec.robot, states, qdd, digits), table=draw)
 
 
 def _positive_seconds(value: float, option: str) -> None:

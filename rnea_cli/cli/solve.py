@@ -9,7 +9,7 @@ from typing import Annotated, Optional
 import typer
 
 from ..errors import Location, SpecError
-from . import app, fail, load, select
+from . import app, emit, fail, load, select
 from .dynamics import WrenchesOpt, motor_columns, state_wrenches
 from .options import CsvOpt, DigitsOpt, Format, FormatOpt, SpecArg, StateOpt, StrictOpt, TipOpt
 
@@ -80,22 +80,19 @@ def solve(
             output.write_atomic(csv, _csv_text(output, spec.robot, results, motor, reactions, digits))
     except SpecError as error:
         fail(error)
-    if format is Format.csv:
-        sys.stdout.write(_csv_text(output, spec.robot, results, motor, reactions, digits))
-    elif format is Format.json:
+    def as_json() -> str:
         if motor is None and reactions is None:
-            sys.stdout.write(output.results_json(spec.robot, results, digits))
-        else:
-            sys.stdout.write(output.extended_results_json(spec.robot, results, motor, reactions, digits))
-    else:
-        from rich.console import Console
+            return output.results_json(spec.robot, results, digits)
+        return output.extended_results_json(spec.robot, results, motor, reactions, digits)
 
+    def draw(console) -> None:
         from .render import torque_tables, wrench_tables
 
-        console = Console(file=sys.stdout)
         torque_tables(console, spec.robot, results, digits, None if motor is None else motor[1])
         if reactions is not None:
             wrench_tables(console, spec.robot, results, reactions, digits)
+
+    emit(format, csv=lambda: _csv_text(output, spec.robot, results, motor, reactions, digits), json=as_json, table=draw)
 
 
 def _csv_text(output, robot, results, motor, reactions, digits) -> str:
