@@ -25,7 +25,7 @@ from .yaml_source import Document, dotted, parse_yaml, read_text
 
 DEFAULT_GRAVITY = (0.0, 0.0, -9.81)
 MAX_JOINTS = 200
-MAX_STATES = 100_000
+MAX_STATES = 10_000  # a spec lists cases; trajectories belong in a CSV for rnea batch
 
 
 def _inertia(value: Any, path: tuple) -> np.ndarray:

@@ -77,7 +77,7 @@ class _Walker:
         self.count += 1
         if self.count > MAX_NODES:
             where = Location(self.doc.file, *_mark(node))
-            raise SpecError(where, f"the document expands to more than {MAX_NODES} values through aliases (an alias bomb?)")
+            raise SpecError(where, f"the document has more than {MAX_NODES} values, counting what aliases repeat (an alias bomb?)")
         if len(path) > MAX_DEPTH:
             raise SpecError(Location(self.doc.file, *_mark(node)), f"nested deeper than {MAX_DEPTH} levels")
         self.doc.values.setdefault(path, _mark(node))

@@ -121,7 +121,7 @@ def test_alias_bomb_is_refused_quickly():
     lines = ['a: &a ["x","x","x","x","x","x","x","x","x"]']
     for prev, name in zip("abcdefgh", "bcdefghi"):
         lines.append(f"{name}: &{name} [" + ",".join([f"*{prev}"] * 9) + "]")
-    with pytest.raises(SpecError, match="expands to more than 200000 values through aliases"):
+    with pytest.raises(SpecError, match="has more than 200000 values, counting what aliases repeat"):
         parse_spec("\n".join(lines), "bomb.yaml")
 
 
@@ -189,3 +189,32 @@ def test_waypoints_are_read_and_checked():
     with pytest.raises(SpecError, match=r"^wp.yaml:14:15: waypoints\[0\].q: has 2 values; the robot has 1 joints"):
         parse_spec(GOOD + "waypoints:\n  - {t: 0, q: [0, 1]}\n  - {t: 1, q: [0]}\n", "wp.yaml")
     assert parse_spec(GOOD, "good.yaml").waypoints == ()
+
+
+def test_limits_are_refused_with_the_limit_named(tmp_path):
+    import resource
+    import time
+
+    lines = ['a: &a ["x","x","x","x","x","x","x","x","x"]']
+    for prev, name in zip("abcdefgh", "bcdefghi"):
+        lines.append(f"{name}: &{name} [" + ",".join([f"*{prev}"] * 9) + "]")
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    start = time.perf_counter()
+    with pytest.raises(SpecError, match="more than 200000 values"):
+        parse_spec("\n".join(lines), "bomb.yaml")  # 9**9 = 387 million values if expanded
+    assert time.perf_counter() - start < 1.0
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before < 200_000  # kB: bounded memory
+
+    big = tmp_path / "big.yaml"
+    big.write_text(GOOD + "#" * (10 * 1024 * 1024) + "\n")
+    with pytest.raises(SpecError) as caught:
+        load_spec(big)
+    assert str(caught.value) == f"{big}: file is {big.stat().st_size} bytes; a spec may be at most 10485760 bytes"
+
+    joint = "  - {name: jNAME, type: revolute, mass: 1, com: [0, 0, 0], inertia: [1, 1, 1]}\n"
+    many = "convention: standard\njoints:\n" + "".join(joint.replace("NAME", str(i)) for i in range(201))
+    with pytest.raises(SpecError, match=r"^many.yaml:3:3: joints: too many entries: 201 \(at most 200\)$"):
+        parse_spec(many, "many.yaml")
+    states = GOOD.split("states:")[0] + "states:\n" + "  - {q: [0]}\n" * 10_001
+    with pytest.raises(SpecError, match=r"states: too many entries: 10001 \(at most 10000\)$"):
+        parse_spec(states, "states.yaml")
