@@ -36,15 +36,29 @@ def solve_states(robot: Robot, states: tuple[State, ...] | list[State]) -> list[
     return [StateResult(s, without[k], with_gravity[k]) for k, s in enumerate(states)]
 
 
+OVERFLOW_HINT = "(the inputs overflow double precision; use SI units and physically sensible values)"
+
+
+def first_non_finite(values: np.ndarray, states: int, joints: int) -> tuple[int, int, float] | None:
+    """(state, joint, value) of the first non-finite number of a (states, joints, …) result, or None.
+
+    Every number that leaves the tool must be finite: the callers turn this into an error that names
+    the state (or CSV line) and the joint, in their own terms."""
+    shaped = np.asarray(values).reshape(states, joints, -1)
+    bad = np.argwhere(~np.isfinite(shaped))
+    if not bad.size:
+        return None
+    k, i, j = bad[0]
+    return int(k), int(i), float(shaped[k, i, j])
+
+
 def _ensure_finite(robot: Robot, states, tau: np.ndarray, label: str) -> None:
-    """Every number that leaves the tool is finite: extreme (valid) inputs that overflow are an error."""
-    bad = np.argwhere(~np.isfinite(tau))
-    if bad.size:
-        k, i = bad[0]
-        state = states[k]
+    found = first_non_finite(tau, len(states), robot.n)
+    if found:
+        k, i, value = found
+        joint = robot.joints[i]
         raise SpecError(
-            state.location or Location("<states>"),
-            f"state {state.name!r}: the {robot.joints[i].kind.effort_name} {label} at joint "
-            f"{robot.joints[i].name!r} is {tau[k, i]} (the inputs overflow double precision; use SI units "
-            "and physically sensible values)",
+            states[k].location or Location("<states>"),
+            f"state {states[k].name!r}: the {joint.kind.effort_name} {label} at joint {joint.name!r} is {value} "
+            + OVERFLOW_HINT,
         )

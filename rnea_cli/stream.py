@@ -24,6 +24,7 @@ import numpy as np
 
 from .atomic import atomic_open
 from .engine import rnea
+from .solve import OVERFLOW_HINT, first_non_finite
 from .errors import SpecError
 from .model import Robot
 from .plot import MAX_BUCKETS, Envelope, PlotData, plot_columns, signals
@@ -187,16 +188,13 @@ def _torques(robot: Robot, chunk: Chunk, needed: Sequence[str]) -> dict[str, np.
 
 
 def _ensure_finite(robot: Robot, chunk: Chunk, tau: np.ndarray, label: str) -> None:
-    """Every number that leaves the tool is finite: extreme (valid) inputs that overflow are an error."""
-    if np.isfinite(tau).all():
-        return
-    k, i = np.argwhere(~np.isfinite(tau))[0]
-    joint = robot.joints[i]
-    raise SpecError(
-        chunk.locate(int(k)),
-        f"the {joint.kind.effort_name} {label} at joint {joint.name!r} is {tau[k, i]} (the inputs overflow "
-        "double precision; use SI units and physically sensible values)",
-    )
+    found = first_non_finite(tau, len(tau), robot.n)
+    if found:
+        k, i, value = found
+        joint = robot.joints[i]
+        raise SpecError(
+            chunk.locate(k), f"the {joint.kind.effort_name} {label} at joint {joint.name!r} is {value} " + OVERFLOW_HINT
+        )
 
 
 def _times(chunk: Chunk) -> np.ndarray:

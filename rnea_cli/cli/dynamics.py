@@ -44,16 +44,14 @@ def _batch(robot, states):
 
 
 def _ensure_finite(robot, states, values, what: str) -> None:
-    import numpy as np
+    from ..solve import OVERFLOW_HINT, first_non_finite
 
-    bad = np.argwhere(~np.isfinite(values.reshape(len(states), robot.n, -1)))  # (N, n, …): state, joint, …
-    if bad.size:
-        k, i = bad[0][:2]
-        joint = robot.joints[i]
+    found = first_non_finite(values, len(states), robot.n)
+    if found:
+        k, i, _ = found
         raise SpecError(
             states[k].location or Location("<states>"),
-            f"state {states[k].name!r}: {what} at joint {joint.name!r} is not finite (the inputs overflow double "
-            "precision; use SI units and physically sensible values)",
+            f"state {states[k].name!r}: {what} at joint {robot.joints[i].name!r} is not finite " + OVERFLOW_HINT,
         )
 
 
