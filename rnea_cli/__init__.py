@@ -14,7 +14,7 @@ _WHERE = {
     # model, reading, torques
     "Joint": "model", "Robot": "model",
     "Location": "errors", "SpecError": "errors", "SpecWarning": "errors",
-    "Spec": "spec", "State": "spec", "load_robot": "spec", "load_spec": "spec", "parse_spec": "spec",
+    "Spec": "spec", "State": "spec", "load_any": "spec", "load_robot": "spec", "load_spec": "spec", "parse_spec": "spec",
     "rnea": "engine",
     "StateResult": "solve", "solve_states": "solve",
     # dynamics beyond τ (integration: rnea_cli.simulate.simulate)
@@ -23,8 +23,8 @@ _WHERE = {
     "forward_dynamics": "dynamics", "gravity_torques": "dynamics", "joint_wrenches": "dynamics",
     "kinetic_energy": "dynamics", "mass_matrix": "dynamics", "potential_energy": "dynamics",
     "total_energy": "dynamics",
-    # URDF input: a .urdf file's serial chain as a Spec; load_any picks by suffix
-    "load_any": "urdf", "load_urdf": "urdf", "parse_urdf": "urdf",
+    # URDF input: a .urdf file's serial chain as a Spec (load_any picks by suffix)
+    "load_urdf": "urdf", "parse_urdf": "urdf",
 }
 __all__ = sorted(_WHERE)
 __version__ = "0.1.0"

@@ -1,16 +1,20 @@
-"""Machine-readable results (CSV, JSON) and atomic file writing. No terminal styling here."""
+"""Machine-readable results (CSV, JSON). No terminal styling here; files are written by ``atomic.py``."""
 
 from __future__ import annotations
 
 import csv
 import io
-import json
 from collections.abc import Callable
 
-from .atomic import write_atomic  # noqa: F401  (re-exported: writers import it from here)
 from .solve import StateResult
 
 CSV_COLUMNS = ("state", "joint", "type", "unit", "no_gravity", "gravity")
+
+
+def _json_text(document) -> str:
+    import json  # only for --format json: start-up time
+
+    return json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
 
 
 def _rounder(digits: int | None) -> Callable[[float], float]:
@@ -59,7 +63,7 @@ def results_json(robot, results: list[StateResult], digits: int | None = None) -
             for res in results
         ],
     }
-    return json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+    return _json_text(document)
 
 
 CHECK_COLUMNS = ("file", "state", "joint", "column", "expected", "got", "difference", "allowed", "passed")
@@ -107,7 +111,7 @@ def check_json(reports, errors: list[tuple[str, str]]) -> str:
             "unchecked": sum(len(r.unchecked) for r in reports),
         },
     }
-    return json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+    return _json_text(document)
 
 
 # --- dynamics beyond τ: rnea terms, rnea fd, motor-side torque (cli/dynamics.py, cli/solve.py) -------
@@ -124,7 +128,7 @@ def _csv(fieldnames, rows) -> str:
 
 
 def _document(document: dict) -> str:
-    return json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+    return _json_text(document)
 
 
 WRENCH_COMPONENTS = ("fx", "fy", "fz", "mx", "my", "mz")
@@ -160,6 +164,8 @@ def extended_results_csv(robot, results: list[StateResult], motor=None, wrenches
 def extended_results_json(robot, results: list[StateResult], motor=None, wrenches=None, digits: int | None = None) -> str:
     """``results_json`` with, in every torque entry, ``"motor": {"unit": "N·m", "no_gravity", "gravity"}``
     and ``"wrench": {"origin", "gravity": {"base": {"force", "moment"}, "link": …}, "no_gravity": …}``."""
+    import json
+
     document = json.loads(results_json(robot, results, digits))
     r = _rounder(digits)
     for k, state in enumerate(document["states"]):

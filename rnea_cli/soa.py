@@ -18,7 +18,6 @@ import operator
 import os
 import threading
 import weakref
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -260,10 +259,13 @@ def _threads(threads: int | None, default: int = _CORES) -> int:
     return max(1, int(threads))
 
 
-_pools: dict[int, ThreadPoolExecutor] = {}
+_pools: dict = {}
 
 
-def _pool(workers: int) -> ThreadPoolExecutor:
+def _pool(workers: int):
+    """A pool of ``workers`` threads, made on first use (concurrent.futures only for batches split across threads)."""
     if workers not in _pools:
+        from concurrent.futures import ThreadPoolExecutor
+
         _pools[workers] = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="rnea")
     return _pools[workers]

@@ -245,6 +245,21 @@ def load_spec(path: str | Path, *, strict: bool = False) -> Spec:
     return parse_spec(read_text(path), str(path), strict=strict)
 
 
+def is_urdf(path: str | Path) -> bool:
+    return Path(path).suffix.lower() == ".urdf"
+
+
+def load_any(path: str | Path, *, strict: bool = False, tip: str | None = None) -> Spec:
+    """A robot file by its suffix: ``.urdf`` is read as URDF (its chain to ``tip``), anything else as a YAML spec."""
+    if is_urdf(path):
+        from .urdf import load_urdf  # the XML reader only for URDF files: start-up time
+
+        return load_urdf(path, tip=tip, strict=strict)
+    if tip is not None:
+        raise SpecError(Location("--tip"), f"{path} is a YAML spec, whose joints form one chain already (--tip selects a chain of a URDF)")
+    return load_spec(path, strict=strict)
+
+
 def load_robot(path: str | Path, *, strict: bool = False) -> Robot:
     """The validated, immutable robot of a spec file; spec warnings are issued as Python warnings."""
     spec = load_spec(path, strict=strict)

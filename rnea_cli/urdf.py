@@ -604,12 +604,10 @@ def load_urdf(path: str | Path, *, tip: str | None = None, strict: bool = False)
     return parse_urdf(_read_bytes(path), str(path), tip=tip, strict=strict)
 
 
-def is_urdf(path: str | Path) -> bool:
-    return Path(path).suffix.lower() == ".urdf"
-
-
 def convert(path: str | Path, *, tip: str | None = None, strict: bool = False):
     """(YAML text of the explicit-frames spec, the Spec it describes) for a URDF or a YAML spec file."""
+    from .spec import is_urdf, load_any
+
     if not is_urdf(path):
         spec = load_any(path, strict=strict, tip=tip)
         return frames.frames_yaml(frames.frames_data(spec)), spec
@@ -626,13 +624,3 @@ def convert(path: str | Path, *, tip: str | None = None, strict: bool = False):
         notes.append(f"Of those, hanging by movable joints off the chain, locked at q = 0: {', '.join(found.locked)}.")
     return frames.frames_yaml(found.data, notes), spec
 
-
-def load_any(path: str | Path, *, strict: bool = False, tip: str | None = None):
-    """A robot file by its suffix: ``.urdf`` is read as URDF, anything else as a YAML spec."""
-    if is_urdf(path):
-        return load_urdf(path, tip=tip, strict=strict)
-    if tip is not None:
-        raise SpecError(Location("--tip"), f"{path} is a YAML spec, whose joints form one chain already (--tip selects a chain of a URDF)")
-    from .spec import load_spec
-
-    return load_spec(path, strict=strict)

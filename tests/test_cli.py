@@ -118,6 +118,22 @@ def test_validate_summarises_the_chain():
     assert f"OK: {ROBOTS / 'rp.yaml'} is a valid spec with 2 joints" in out.replace("\n", " ")
 
 
+def test_names_are_printed_as_given_never_as_markup_or_emoji(tmp_path):
+    """Names come from the user's file: rich must not read "[bold]" as a style or ":smile:" as an emoji."""
+    text = (ROBOTS / "rrr.yaml").read_text()
+    text = text.replace("name: j1", 'name: "[bold]x"').replace("name: j2", 'name: ":smile:"').replace('name: "4.1"', 'name: "[red]s"')
+    spec = tmp_path / "names.yaml"
+    spec.write_text(text)
+    solved = invoke("solve", spec, "--state", "[red]s")
+    assert solved.exit_code == 0
+    assert "State [red]s" in solved.stdout
+    cells = [line.split("│")[1].strip() for line in solved.stdout.splitlines() if line.startswith("│")]
+    assert cells == ["[bold]x", ":smile:", "j3"]
+    validated = invoke("validate", spec)
+    assert validated.exit_code == 0
+    assert [line.split("│")[2].strip() for line in validated.stdout.splitlines() if line.startswith("│")] == ["[bold]x", ":smile:", "j3"]
+
+
 def _bad(tmp_path, text: str) -> str:
     path = tmp_path / "bad.yaml"
     path.write_text(text)
@@ -179,9 +195,9 @@ def test_strict_turns_the_triangle_warning_into_an_error():
     "args, message",
     [
         (["solve", "--fromat", "csv", "x.yaml"], "rnea solve: No such option: --fromat (Possible options: --format) (see 'rnea solve --help')"),
-        (["solve", "ROBOT", "--format", "xml"], "rnea solve: Invalid value for '--format' / '-f': Value error, 'xml' is not one of 'table', 'csv', 'json'. (see 'rnea solve --help')"),
+        (["solve", "ROBOT", "--format", "xml"], "rnea solve: Invalid value for '--format' / '-f': 'xml' is not one of 'table', 'csv', 'json'. (see 'rnea solve --help')"),
         (["solve"], "rnea solve: Missing argument 'ROBOT.yaml'. (see 'rnea solve --help')"),
-        (["solve", "ROBOT", "--digits", "-1"], "rnea solve: Invalid value for '--digits': Input should be greater than or equal to 0 (see 'rnea solve --help')"),
+        (["solve", "ROBOT", "--digits", "-1"], "rnea solve: Invalid value for '--digits': -1 is not in the range 0<=x<=17. (see 'rnea solve --help')"),
         (["frobnicate"], "rnea: No such command 'frobnicate'. (see 'rnea --help')"),
     ],
 )
@@ -200,10 +216,18 @@ def test_unwritable_csv_target_is_a_clean_error(tmp_path):
     assert result.stdout == ""
 
 
-def test_help_lists_the_commands():
+def test_help_lists_the_commands_in_a_reading_order():
     result = runner.invoke(app, ["--help"], prog_name="rnea")
     assert result.exit_code == 0
-    assert "solve" in result.stdout and "validate" in result.stdout
+    listed = [line.split()[0] for line in result.stdout.split("Commands:")[1].splitlines() if line.strip()]
+    assert listed == ["solve", "validate", "check", "batch", "traj", "terms", "fd", "simulate", "convert"]
+
+
+def test_bare_rnea_prints_the_help_on_stderr_and_exits_2():
+    result = runner.invoke(app, [], prog_name="rnea")
+    assert (result.exit_code, result.stdout) == (2, "")
+    assert result.stderr.startswith("Usage: rnea [OPTIONS] COMMAND [ARGS]...\n")
+    assert "  solve " in result.stderr and "(see 'rnea --help')" not in result.stderr
 
 
 def test_library_imports_neither_typer_nor_rich():

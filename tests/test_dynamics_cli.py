@@ -229,7 +229,7 @@ def test_simulate_to_stdout_with_gravity_compensation(spec_file):
     (("--duration", "1", "--dt", "nan"), "--dt: must be a positive number of seconds; got nan"),
     (("--duration", "100", "--dt", "1e-5"), "--dt: 10000000 steps; at most 1000000 (a larger --dt or a shorter --duration)"),
     (("--duration", "1", "--dt", "0.1", "--torque", "hold"),
-     "rnea simulate: Invalid value for '--torque': Value error, 'hold' is not one of 'zero', 'gravity-comp'. "
+     "rnea simulate: Invalid value for '--torque': 'hold' is not one of 'zero', 'gravity-comp'. "
      "(see 'rnea simulate --help')"),
 ])
 def test_simulate_bad_options(spec_file, tmp_path, args, message):

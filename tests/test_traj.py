@@ -190,7 +190,7 @@ def test_traj_digits_and_parquet(spec_file, tmp_path):
         (["--rate", "0"], "--rate: must be a positive number of samples per second; got 0"),
         (["--rate", "nan"], "--rate: must be a positive number of samples per second; got nan"),
         (["--via", "0:0,0,0"], "--via: needs at least 2 waypoints (give --via T:q1,...,q3 for each); got 1"),
-        (["--profile", "linear"], "rnea traj: Invalid value for '--profile': Value error, 'linear' is not one of 'quintic', 'cubic'. (see 'rnea traj --help')"),
+        (["--profile", "linear"], "rnea traj: Invalid value for '--profile': 'linear' is not one of 'quintic', 'cubic'. (see 'rnea traj --help')"),
     ],
 )
 def test_traj_bad_command_line(spec_file, extra, message):

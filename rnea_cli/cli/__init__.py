@@ -1,6 +1,8 @@
 """The ``rnea`` command: parse the command line, call the library, render. Nothing else lives here.
 
-Each command lives in its own module of this package and registers itself on ``app``.
+Each command lives in its own module of this package, on that module's ``commands``; the root group
+imports a module only when one of its commands runs (all of them for ``--help``), so that a command
+pays at start-up for itself alone (click's "lazily loading subcommands" pattern).
 """
 
 from __future__ import annotations
@@ -10,20 +12,55 @@ from collections.abc import Callable
 from typing import Any
 
 import typer
+from typer._click.exceptions import NoArgsIsHelpError
 from typer.core import TyperGroup
 
 from ..errors import Location, SpecError
 
 EXIT_BAD_INPUT = 2
 
+# Every command, in the order ``rnea --help`` lists them, and the module of this package that defines it.
+COMMANDS = {
+    "solve": "solve", "validate": "solve", "check": "check",
+    "batch": "batch", "traj": "batch",
+    "terms": "dynamics", "fd": "dynamics", "simulate": "dynamics",
+    "convert": "convert",
+}
+_SETTINGS = dict(add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None)
 
-class _OneLineErrors(TyperGroup):
-    """Command-line mistakes get one line on stderr and exit code 2, like every other bad input."""
+
+def command_set() -> typer.Typer:
+    """The ``commands`` of one module of this package: the root group takes them from there on demand."""
+    return typer.Typer(**_SETTINGS)
+
+
+class _Root(TyperGroup):
+    """Commands loaded on demand; command-line mistakes get one line on stderr and exit code 2, like every other bad input."""
+
+    def list_commands(self, ctx) -> list[str]:
+        return list(COMMANDS)
+
+    def get_command(self, ctx, name: str):
+        if name not in self.commands:
+            # An unknown name loads every module, so that the error can suggest the nearest command.
+            for module in [COMMANDS[name]] if name in COMMANDS else dict.fromkeys(COMMANDS.values()):
+                self._load(module)
+        return self.commands.get(name)
+
+    def _load(self, module: str) -> None:
+        from importlib import import_module
+
+        group = typer.main.get_group(import_module(f"{__name__}.{module}").commands)
+        for name, command in group.commands.items():
+            self.commands.setdefault(name, command)
 
     def main(self, args=None, prog_name=None, **extra: Any):  # type: ignore[override]
         extra["standalone_mode"] = False
         try:
             code = super().main(args, prog_name, **extra)
+        except NoArgsIsHelpError as exc:  # bare `rnea`: the help itself, not wrapped as one error line
+            typer.echo(exc.format_message(), err=True)
+            sys.exit(EXIT_BAD_INPUT)
         except typer.TyperException as exc:  # usage errors from the parser
             ctx = getattr(exc, "ctx", None)
             name = ctx.command_path if ctx is not None else (prog_name or "rnea")
@@ -36,13 +73,16 @@ class _OneLineErrors(TyperGroup):
 
 
 app = typer.Typer(
-    cls=_OneLineErrors,
+    cls=_Root,
     help="Robot inverse dynamics with the Recursive Newton–Euler Algorithm.",
     no_args_is_help=True,
-    add_completion=False,
-    pretty_exceptions_enable=False,
-    rich_markup_mode=None,
+    **_SETTINGS,
 )
+
+
+@app.callback()
+def _root() -> None:
+    """A callback keeps ``app`` a group of commands while none is loaded yet."""
 
 
 def fail(error: SpecError) -> None:
@@ -51,7 +91,7 @@ def fail(error: SpecError) -> None:
 
 
 def load(path, strict: bool, tip: str | None = None):
-    from ..urdf import load_any  # a .urdf file as URDF (its chain to tip), anything else as a YAML spec
+    from ..spec import load_any  # a .urdf file as URDF (its chain to tip), anything else as a YAML spec
 
     spec = load_any(path, strict=strict, tip=tip)
     for warning in spec.warnings:
@@ -81,13 +121,17 @@ def emit(format, *, csv: Callable[[], str], json: Callable[[], str], table: Call
     elif format.value == "json":
         sys.stdout.write(json())
     else:
-        from rich.console import Console  # only when a table is drawn: start-up time
+        table(console(sys.stdout))
 
-        table(Console(file=sys.stdout))
+
+def console(file):
+    """A rich console that prints text as given: a name from a spec ("[bold]x", ":smile:") is never read
+    as markup or an emoji code, and nothing is coloured by guesswork (rich's highlighter)."""
+    from rich.console import Console  # only when something is drawn: start-up time
+
+    return Console(file=file, markup=False, emoji=False, highlight=False)
 
 
 def main() -> None:
     app()
 
-
-from . import solve, check, dynamics, batch, convert  # noqa: E402,F401  (the commands register themselves on app)

@@ -12,8 +12,10 @@ from typing import Annotated, Optional
 import typer
 
 from ..errors import Location, SpecError
-from . import app, fail, load
+from . import command_set, console, fail, load
 from .options import DigitsOpt, SpecArg, StrictOpt, TipOpt
+
+commands = command_set()
 
 DEFAULT_RATE = 1000.0
 EXIT_INTERRUPTED = 130
@@ -54,7 +56,7 @@ ChunkOpt = Annotated[
 ]
 
 
-@app.command()
+@commands.command()
 def batch(
     spec_path: SpecArg,
     states: StatesArg = None,
@@ -104,7 +106,7 @@ def batch(
     _report(result, output, format, digits, plot, quiet)
 
 
-@app.command()
+@commands.command()
 def traj(
     spec_path: SpecArg,
     output: Annotated[Path, typer.Option("--output", "-o", help="Write the trajectory here (.parquet: Parquet; - : stdout).",
@@ -212,19 +214,18 @@ def _progress_bar(quiet: bool, label: str):
     if not _interactive(quiet):
         yield None
         return
-    from rich.console import Console
     from rich.progress import BarColumn, Progress, TaskProgressColumn, TextColumn, TimeRemainingColumn
 
     from rich.table import Column
 
     columns = (
-        TextColumn("{task.description}", table_column=Column(max_width=20, no_wrap=True, overflow="ellipsis")),
+        TextColumn("{task.description}", markup=False, table_column=Column(max_width=20, no_wrap=True, overflow="ellipsis")),
         BarColumn(bar_width=24), TaskProgressColumn(),
         TextColumn("{task.fields[rows]:>12,} rows"), TextColumn("{task.fields[speed]:>10,.0f} rows/s"),
         TextColumn("ETA"), TimeRemainingColumn(),
     )
     start = time.perf_counter()
-    with Progress(*columns, console=Console(file=sys.stderr), transient=True) as bar:
+    with Progress(*columns, console=console(sys.stderr), transient=True) as bar:
         task = bar.add_task(label, total=1.0, rows=0, speed=0.0)
 
         def update(rows: int, fraction: float | None) -> None:
@@ -244,9 +245,7 @@ def _report(result, output, format: SummaryFormat, digits, plot, quiet: bool) ->
 
             stream.write(sizing_json(result.sizing, digits))
         else:
-            from rich.console import Console
-
-            _summary_tables(Console(file=stream), result.sizing, digits)
+            _summary_tables(console(stream), result.sizing, digits)
     if _interactive(quiet):
         total = result.seconds.get("total", 0.0)
         done = f"wrote {output}: " if output is not None and str(output) != "-" else ""

@@ -9,13 +9,15 @@ from typing import Annotated, Optional
 import typer
 
 from ..errors import Location, SpecError
-from . import EXIT_BAD_INPUT, app, emit, fail, load, select
+from . import EXIT_BAD_INPUT, command_set, emit, fail, load, select
 from .options import AbsOpt, Format, FormatOpt, RelOpt, StrictOpt
+
+commands = command_set()
 
 EXIT_MISMATCH = 1
 
 
-@app.command()
+@commands.command()
 def check(
     spec_paths: Annotated[list[Path], typer.Argument(metavar="ROBOT.yaml...", help="Robot specs (shell globs welcome).")],
     expected: Annotated[
@@ -50,7 +52,9 @@ def check(
         if update:
             spec = load(spec_paths[0], strict)
             results = solve_states(spec.robot, select(spec, None, spec_paths[0]))
-            output.write_atomic(update, output.results_csv(spec.robot, results))
+            from ..atomic import write_atomic
+
+            write_atomic(update, output.results_csv(spec.robot, results))
             typer.echo(f"wrote {update}: {len(results) * spec.robot.n} rows, {len(results)} states of {spec_paths[0]}")
             return
         golden = read_golden(expected) if expected else None
@@ -85,7 +89,9 @@ def check(
         from ..junit import junit_xml
 
         try:
-            output.write_atomic(junit, junit_xml(reports, errors))
+            from ..atomic import write_atomic
+
+            write_atomic(junit, junit_xml(reports, errors))
         except SpecError as error:
             fail(error)
     if errors:

@@ -9,8 +9,10 @@ from typing import Annotated, Optional
 import typer
 
 from ..errors import SpecError
-from . import app, fail
+from . import command_set, fail
 from .options import StrictOpt, TipOpt
+
+commands = command_set()
 
 RobotArg = Annotated[
     Path,
@@ -22,13 +24,13 @@ OutputOpt = Annotated[
 ]
 
 
-@app.command()
+@commands.command()
 def convert(robot_path: RobotArg, output: OutputOpt = None, tip: TipOpt = None, strict: StrictOpt = False) -> None:
     """Write the robot as a spec with explicit joint frames (convention: frames), giving the same torques.
 
     From a URDF: its serial chain (to --tip), fixed joints merged, source naming the file. From a DH
     spec: each joint placed by origin and axis, states and everything else kept."""
-    from ..output import write_atomic
+    from ..atomic import write_atomic
     from ..urdf import convert as to_frames
 
     try:

@@ -11,8 +11,10 @@ from typing import Annotated
 import typer
 
 from ..errors import Location, SpecError
-from . import app, emit, fail, load, select
+from . import command_set, emit, fail, load, select
 from .options import DigitsOpt, Format, FormatOpt, SpecArg, StateOpt, StrictOpt
+
+commands = command_set()
 
 
 class Torque(str, Enum):
@@ -55,7 +57,7 @@ def _ensure_finite(robot, states, values, what: str) -> None:
         )
 
 
-@app.command()
+@commands.command()
 def terms(
     spec_path: SpecArg,
     state: StateOpt = None,
@@ -106,7 +108,7 @@ def _tau_states(spec, names: list[str] | None, path) -> list:
     return states
 
 
-@app.command()
+@commands.command()
 def fd(
     spec_path: SpecArg,
     state: StateOpt = None,
@@ -139,7 +141,7 @@ def _positive_seconds(value: float, option: str) -> None:
         raise SpecError(Location(option), f"must be a positive number of seconds; got {value}")
 
 
-@app.command()
+@commands.command()
 def simulate(
     spec_path: SpecArg,
     state: OneStateOpt,
@@ -179,7 +181,9 @@ def simulate(
                             f"state {start.name!r}: simulation stopped at t = {exc.t:g} s: {exc.message}") from None
         text = trajectory_csv(spec.robot, trajectory)
         if str(output_path) != "-":
-            output.write_atomic(output_path, text)
+            from ..atomic import write_atomic
+
+            write_atomic(output_path, text)
     except SpecError as error:
         fail(error)
     if str(output_path) == "-":

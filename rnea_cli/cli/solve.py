@@ -9,9 +9,11 @@ from typing import Annotated, Optional
 import typer
 
 from ..errors import Location, SpecError
-from . import app, emit, fail, load, select
+from . import command_set, console, emit, fail, load, select
 from .dynamics import WrenchesOpt, motor_columns, state_wrenches
 from .options import CsvOpt, DigitsOpt, Format, FormatOpt, SpecArg, StateOpt, StrictOpt, TipOpt
+
+commands = command_set()
 
 
 _COLUMNS = "columns q1..qn or q_<joint name>, optional qd… and qdd…, as for rnea batch"
@@ -51,7 +53,7 @@ def _with_table_states(spec, path: Path):
     return replace(spec, states=tuple(found))
 
 
-@app.command()
+@commands.command()
 def solve(
     spec_path: SpecArg,
     state: StateOpt = None,
@@ -64,23 +66,28 @@ def solve(
     wrenches: WrenchesOpt = False,
 ) -> None:
     """Joint torques (N·m) and forces (N) of every listed state, without and with gravity."""
-    from .. import output
     from ..solve import solve_states
+    from ..spec import is_urdf
 
     try:
         spec = load(spec_path, strict, tip)
         if states is not None:
             spec = _with_table_states(spec, states)
-        elif not spec.states and spec.robot.convention == "frames" and Path(spec_path).suffix.lower() == ".urdf":
+        elif not spec.states and is_urdf(spec_path):
             raise SpecError(Location(str(spec_path)), f"a URDF has no states: give them with --states STATES.csv ({_COLUMNS})")
         results = solve_states(spec.robot, select(spec, state, spec_path))
         motor = motor_columns(spec.robot, results)  # None unless the spec declares a drive
         reactions = state_wrenches(spec.robot, results) if wrenches else None
         if csv is not None:
-            output.write_atomic(csv, _csv_text(output, spec.robot, results, motor, reactions, digits))
+            from ..atomic import write_atomic
+
+            write_atomic(csv, _csv_text(spec.robot, results, motor, reactions, digits))
     except SpecError as error:
         fail(error)
+
     def as_json() -> str:
+        from .. import output
+
         if motor is None and reactions is None:
             return output.results_json(spec.robot, results, digits)
         return output.extended_results_json(spec.robot, results, motor, reactions, digits)
@@ -92,24 +99,24 @@ def solve(
         if reactions is not None:
             wrench_tables(console, spec.robot, results, reactions, digits)
 
-    emit(format, csv=lambda: _csv_text(output, spec.robot, results, motor, reactions, digits), json=as_json, table=draw)
+    emit(format, csv=lambda: _csv_text(spec.robot, results, motor, reactions, digits), json=as_json, table=draw)
 
 
-def _csv_text(output, robot, results, motor, reactions, digits) -> str:
+def _csv_text(robot, results, motor, reactions, digits) -> str:
+    from .. import output  # CSV and JSON writers only when asked for: start-up time
+
     if motor is None and reactions is None:
         return output.results_csv(robot, results, digits)
     return output.extended_results_csv(robot, results, motor, reactions, digits)
 
 
-@app.command()
+@commands.command()
 def validate(spec_path: SpecArg, tip: TipOpt = None, strict: StrictOpt = False) -> None:
     """Check a spec and summarise its chain (joints, DH rows, masses) without computing anything."""
     try:
         spec = load(spec_path, strict, tip)
     except SpecError as error:
         fail(error)
-    from rich.console import Console
-
     from .render import chain_summary
 
-    chain_summary(Console(file=sys.stdout), str(spec_path), spec)
+    chain_summary(console(sys.stdout), str(spec_path), spec)
