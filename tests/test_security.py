@@ -86,3 +86,22 @@ def test_the_numba_engine_leaves_no_file_the_user_did_not_name(tmp_path):
     private = Path(done.stdout.strip())
     assert private.parent == tmp_path and not private.exists()
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_console_script_still_runs_exit_handlers(tmp_path):
+    """``rnea`` freezes the garbage collector on its way out (start-up time, cli/__init__.main): the
+    atexit handler that removes the private kernel folder must still run, and stdout be complete."""
+    import os
+    import subprocess
+    import sys
+
+    pytest = __import__("pytest")
+    pytest.importorskip("numba")
+    robots = Path(__file__).resolve().parent.parent / "robots"
+    env = {k: v for k, v in os.environ.items() if k not in ("RNEA_CACHE_DIR", "XDG_CACHE_HOME")}
+    env.update(HOME=str(tmp_path), TMPDIR=str(tmp_path), RNEA_ENGINE="numba")
+    exe = Path(sys.executable).with_name("rnea")
+    done = subprocess.run([exe, "solve", robots / "rrr.yaml", "-f", "csv"], cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert len(done.stdout.splitlines()) == 1 + 3  # the header, then its one state × 3 joints
+    assert list(tmp_path.iterdir()) == []

@@ -133,5 +133,14 @@ def console(file):
 
 
 def main() -> None:
-    app()
+    """The console script ``rnea``."""
+    try:
+        app()
+    finally:
+        # The interpreter's last cyclic collection at exit walks every object the imports made
+        # (~30 ms of a ~250 ms command, measured); frozen objects are skipped. Files are closed and
+        # atexit handlers run as usual; only that final sweep is spared.
+        import gc
+
+        gc.freeze()
 
