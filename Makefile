@@ -24,20 +24,26 @@ check: $(STAMP)
 fuzz: $(STAMP)
 	HYPOTHESIS_PROFILE=fuzz $(BIN)/python -m pytest tests/test_fuzz_spec.py tests/test_fuzz_readers.py
 
-# Full benchmark (minutes): rnea_cli vs Pinocchio and the Robotics Toolbox, N = 1 … 1 000 000;
-# writes bench/results/results.md, results.json and rnea_bench.png.
+# Full benchmark (minutes): rnea_cli vs Pinocchio and the Robotics Toolbox, N = 1 … 1 000 000,
+# then the command line's start-up; writes bench/results/results.md, results.json, rnea_bench.png
+# and startup.md, startup.json.
 bench: $(BENCH_STAMP)
 	$(BIN)/python bench/bench_rnea.py
+	$(BIN)/python bench/bench_startup.py
 
 # CI-sized: small N, few repeats, no Robotics Toolbox or matplotlib needed; checks agreement too.
 bench-quick: $(STAMP)
 	$(BIN)/python bench/bench_rnea.py --quick --out $(VENV)/bench-quick
+	$(BIN)/python bench/bench_startup.py --quick --out $(VENV)/bench-quick
 
 # Reinstall when the project's dependencies change.
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test,fast]'
+	# Byte code for the package, as pip writes it for a regular install: an editable install has none,
+	# and where PYTHONDONTWRITEBYTECODE is set every command would compile rnea_cli again (~25 ms).
+	$(BIN)/python -m compileall -q rnea_cli
 	touch $(STAMP)
 
 $(BENCH_STAMP): $(STAMP)
