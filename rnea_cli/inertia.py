@@ -35,7 +35,7 @@ def triangle_violation(inertia: np.ndarray) -> str | None:
     if moments[0] + moments[1] < moments[2] - _tolerance(inertia):
         return (
             f"principal moments {_fmt(moments)} violate the triangle inequality I1 + I2 >= I3 "
-            "(no real body has them; fine for a planar textbook link)"
+            "(no real body has them; fine for a planar textbook link: 'accept: [triangle-inequality]' on the joint says so)"
         )
     return None
 

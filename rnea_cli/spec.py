@@ -82,6 +82,7 @@ _DRIVE = record(  # drives.py: motor-side torque
     Key("viscous", non_negative, 0.0),
     Key("coulomb", non_negative, 0.0),
 )
+ACCEPTABLE = ("triangle-inequality",)  # warnings a joint may accept (``accept:``), silencing them
 _JOINT_KEYS = (  # per convention, _joint() leaves out the other family's placement keys
     Key("name", text),
     Key("type", choice(*KINDS)),
@@ -95,6 +96,7 @@ _JOINT_KEYS = (  # per convention, _joint() leaves out the other family's placem
     Key("com", vector(3)),
     Key("inertia", _inertia),
     Key("drive", _DRIVE, None),
+    Key("accept", list_of(choice(*ACCEPTABLE)), []),  # plausibility warnings the spec's author has judged
 )
 _WAYPOINT = record(Key("t", scalar), Key("q", vector()))
 
@@ -287,7 +289,7 @@ def _build_robot(spec, doc: Document, default_name: str, found: list, strict: bo
     joints = []
     for i, (js, (tree, post)) in enumerate(zip(spec.joints, transforms)):
         inertia = js.inertia
-        violation = triangle_violation(inertia)
+        violation = None if "triangle-inequality" in js.accept else triangle_violation(inertia)
         if violation:
             if strict:
                 raise doc.error(("joints", i, "inertia"), violation + "; rejected under --strict")

@@ -24,6 +24,7 @@ joints:
     mass: 0
     com: [0, 0, 0]
     inertia: [0, 0.35, 0, 0, 0, 0]
+    accept: [triangle-inequality]  # published: link 1's inertia is only its moment about the joint axis
   - name: j2
     type: revolute
     a: 0.4318
@@ -38,6 +39,7 @@ joints:
     mass: 4.8
     com: [-0.0203, -0.0141, 0.070]
     inertia: [0.066, 0.086, 0.0125, 0, 0, 0]
+    accept: [triangle-inequality]  # published values (Armstrong et al.), kept as measured
   - name: j4
     type: revolute
     d: 0.4318

@@ -17,6 +17,7 @@ joints:
     mass: 10
     com: [0, 0, 0.5]           # half-way along link 1 (along z1)
     inertia: [0, 0.4, 0]       # about the plane normal y1, parallel to joint 1's axis
+    accept: [triangle-inequality]  # planar textbook link (only the moment about y1 is given)
   - name: j2
     type: prismatic
     d: 1.0                     # the slider frame is 1.0 + q2 along z1

@@ -15,12 +15,14 @@ joints:
     mass: 22
     com: [-0.5, 0, 0]
     inertia: [0, 0, 0.4]       # planar link: only the moment about the joint axis is given
+    accept: [triangle-inequality]  # planar textbook link (only Izz is given)
   - name: j2
     type: revolute
     a: 0.8
     mass: 19
     com: [-0.4, 0, 0]
     inertia: [0, 0, 0.3]
+    accept: [triangle-inequality]  # planar textbook link (only Izz is given)
 states:
   - name: "2.1"
     q: [pi/9, 2*pi/9]

@@ -16,12 +16,14 @@ joints:
     mass: 20
     com: [-0.5, 0, 0]
     inertia: [0.2, 0.8, 0.2]   # y1 is vertical (alpha_1 = 90 deg), parallel to joint 1's axis
+    accept: [triangle-inequality]  # as the exercise gives it (a real body has I1 + I2 >= I3)
   - name: j2
     type: revolute
     a: 0.8
     mass: 20
     com: [-0.4, 0, 0]
     inertia: [0.2, 0.2, 0.8]   # z2 is parallel to joint 2's axis (z1)
+    accept: [triangle-inequality]  # as the exercise gives it (a real body has I1 + I2 >= I3)
   - name: j3
     type: revolute
     a: 0.35

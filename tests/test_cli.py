@@ -50,9 +50,8 @@ def test_solve_table_shows_each_state_with_its_torques():
         cells = [c.strip() for c in row.strip("│").split("│")]
         share = with_g[0, i] - without[0, i]
         assert cells == [name, "revolute", "N·m", f"{without[0, i]:.4f}", f"{with_g[0, i]:.4f}", f"{share:.4f}"]
-    # The course's RRR inertias violate the triangle inequality: a warning, on stderr only.
-    assert result.stderr.count("warning: principal moments") == 2
-    assert "warning" not in result.stdout
+    # The course's RRR inertias break the triangle inequality, which robots/rrr.yaml accepts per joint.
+    assert result.stderr == ""
 
 
 def test_solve_table_units_for_a_prismatic_joint_and_digits():
@@ -184,11 +183,20 @@ def test_unknown_state_and_no_states(tmp_path):
     assert result.stderr.splitlines()[-1] == f"{path}: states: no states to evaluate (add a 'states:' list to the spec)"
 
 
-def test_strict_turns_the_triangle_warning_into_an_error():
-    result = invoke("solve", ROBOTS / "rrr.yaml", "--strict")
+def test_triangle_warnings_go_to_stderr_and_strict_turns_them_into_an_error(tmp_path):
+    lines = (ROBOTS / "rrr.yaml").read_text().splitlines(keepends=True)
+    unjudged = tmp_path / "rrr.yaml"  # the course RRR without its accept: lines
+    unjudged.write_text("".join(line for line in lines if "accept: [triangle-inequality]" not in line))
+    result = invoke("solve", unjudged, "-f", "csv")
+    assert result.exit_code == 0
+    assert [line.split(": warning: ")[0] for line in result.stderr.splitlines()] == [
+        f"{unjudged}:18:14: joints[0].inertia", f"{unjudged}:24:14: joints[1].inertia"]
+    assert "warning" not in result.stdout
+    result = invoke("solve", unjudged, "--strict")
     assert result.exit_code == 2 and result.stdout == ""
-    assert result.stderr.startswith(f"{ROBOTS / 'rrr.yaml'}:18:14: joints[0].inertia: principal moments (0.2, 0.2, 0.8)")
+    assert result.stderr.startswith(f"{unjudged}:18:14: joints[0].inertia: principal moments (0.2, 0.2, 0.8)")
     assert result.stderr.rstrip().endswith("rejected under --strict")
+    assert invoke("solve", ROBOTS / "rrr.yaml", "--strict").exit_code == 0  # accepted, so not an error either
 
 
 @pytest.mark.parametrize(

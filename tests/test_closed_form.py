@@ -188,8 +188,7 @@ def random_states(rng: np.random.Generator, count: int, prismatic_joint_2: bool 
 
 
 def _load(name: str):
-    # load_spec collects the (expected) planar-inertia triangle-inequality warnings in
-    # Spec.warnings instead of emitting them.
+    # load_spec collects warnings in Spec.warnings instead of emitting them.
     return load_spec(ROBOTS / name)
 
 

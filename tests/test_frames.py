@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -137,14 +138,14 @@ FRAME_ERRORS = {
         edit("    axis: [0, 0, 1]\n", "    axis: [0, 0, 1]\n    alpha: 90 deg\n"),
         "8:5: joints[0].alpha: 'alpha' is a DH key (conventions standard and modified: a, alpha, d, theta); with "
         "convention 'frames' a joint is placed by origin and axis (allowed: name, type, origin, axis, mass, com, "
-        "inertia, drive)",
+        "inertia, drive, accept)",
     ),
     "frames key in a DH spec": (
         "convention: modified\njoints:\n  - name: j1\n    type: revolute\n    d: 0.3\n    axis: [0, 0, 1]\n"
         "    mass: 1\n    com: [0, 0, 0]\n    inertia: [1, 1, 1]\n",
         "6:5: joints[0].axis: 'axis' is an explicit-frame key (convention frames: origin, axis); with convention "
         "'modified' a joint is placed by its DH row a, alpha, d, theta (allowed: name, type, a, alpha, d, theta, "
-        "mass, com, inertia, drive)",
+        "mass, com, inertia, drive, accept)",
     ),
     "zero axis": (
         edit("axis: [0, 3, 4]", "axis: [0, 0, 0]"),
@@ -289,3 +290,12 @@ def test_a_frames_spec_converts_to_itself(tmp_path):
     again = parse_spec(text, "again.yaml")
     q, qd, qdd = np.random.default_rng(4).normal(size=(3, 5, 2))
     assert np.array_equal(rnea(again.robot, q, qd, qdd), rnea(spec.robot, q, qd, qdd))
+
+
+def test_converting_keeps_what_a_joint_accepts(tmp_path):
+    """robots/puma560.yaml accepts two published links' triangle-inequality; the converted spec too."""
+    robots = Path(__file__).resolve().parent.parent / "robots"
+    text, spec = convert(robots / "puma560.yaml")
+    accepted = [j.get("accept") for j in yaml.safe_load(text)["joints"]]
+    assert accepted == [["triangle-inequality"], None, ["triangle-inequality"], None, None, None]
+    assert spec.warnings == () and parse_spec(text, "puma.yaml", strict=True).warnings == ()

@@ -46,7 +46,7 @@ CASES = {
     "unknown key": (
         edit("    mass: 2\n", "    mas: 2\n"),
         "7:5: joints[0].mas: unknown key 'mas' (did you mean 'mass'? allowed: name, type, a, alpha, d, theta, "
-        "mass, com, inertia, drive)",
+        "mass, com, inertia, drive, accept)",
     ),
     "unknown top key": (
         GOOD + "gravty: [0, 0, -9.81]\n",
@@ -143,11 +143,26 @@ def test_triangle_inequality_is_a_warning_by_default_and_an_error_when_strict():
     spec = parse_spec(planar, "planar.yaml")
     assert [str(w) for w in spec.warnings] == [
         "planar.yaml:9:14: joints[0].inertia: warning: principal moments (0, 0, 0.4) violate the triangle "
-        "inequality I1 + I2 >= I3 (no real body has them; fine for a planar textbook link)"
+        "inequality I1 + I2 >= I3 (no real body has them; fine for a planar textbook link: "
+        "'accept: [triangle-inequality]' on the joint says so)"
     ]
     with pytest.raises(SpecError, match=r"^planar.yaml:9:14: joints\[0\].inertia: .*rejected under --strict$"):
         parse_spec(planar, "planar.yaml", strict=True)
     assert parse_spec(GOOD, "good.yaml").warnings == ()
+
+
+def test_a_joint_accepts_the_triangle_warning_for_itself_only():
+    two = edit("inertia: [1, 1, 1]", "inertia: [0, 0, 0.4]")
+    accepted = two.replace("inertia: [0, 0, 0.4]", "inertia: [0, 0, 0.4]\n    accept: [triangle-inequality]")
+    spec = parse_spec(accepted, "planar.yaml", strict=True)  # accepted: not a warning, so not an error either
+    assert spec.warnings == ()
+    assert np.array_equal(spec.robot.joints[0].inertia, parse_spec(two, "planar.yaml").robot.joints[0].inertia)
+    with pytest.raises(SpecError) as caught:
+        parse_spec(accepted.replace("[triangle-inequality]", "[triangle-inequalty]"), "planar.yaml")
+    assert str(caught.value) == (
+        "planar.yaml:10:14: joints[0].accept[0]: got 'triangle-inequalty' (did you mean 'triangle-inequality'? "
+        "allowed: 'triangle-inequality')"
+    )
 
 
 def test_expressions_and_defaults():
