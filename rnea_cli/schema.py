@@ -2,9 +2,10 @@
 
 Why not pydantic (which the first version used): the spec models cost about 60 ms of imports,
 class building and schema compilation at every start of the command, even with pydantic itself
-already imported (measured: ~60 ms against ~4 ms for this module, of a ~0.4 s ``rnea solve``), and
-every pydantic error still had to be translated into our messages and YAML positions. This module
-is the few rules the spec needs, each failure naming its path and what is allowed.
+already imported (measured: ~60 ms against ~4 ms for this module), and every pydantic error still
+had to be translated into our messages and YAML positions; now that no command imports pydantic at
+all (typer < 0.29), it would cost more still. This module is the few rules the spec needs, each
+failure naming its path and what is allowed.
 """
 
 from __future__ import annotations
