@@ -235,11 +235,13 @@ def machine() -> dict:
                 break
     except OSError:
         pass
+    from importlib.metadata import PackageNotFoundError, version
+
     versions = {"python": platform.python_version(), "numpy": np.__version__}
-    for module, label in (("numba", "numba"), ("pinocchio", "pinocchio"), ("roboticstoolbox", "roboticstoolbox-python")):
-        try:
-            versions[label] = __import__(module).__version__
-        except Exception:  # noqa: BLE001 - not installed or broken: just not listed
+    for dist, label in (("numba", "numba"), ("pin", "pinocchio"), ("roboticstoolbox-python", "roboticstoolbox-python")):
+        try:  # from the installed metadata: importing them would cost seconds (bench_startup.py calls this too)
+            versions[label] = version(dist)
+        except PackageNotFoundError:
             versions[label] = "not installed"
     mem = ""
     try:

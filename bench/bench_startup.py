@@ -1,7 +1,7 @@
 """Start-up cost of the command line, process start to exit, against issue #5's yardstick.
 
     python bench/bench_startup.py           # make bench: 41 interleaved rounds
-    python bench/bench_startup.py --quick   # make bench-quick: 3 rounds, checks that it all runs
+    python bench/bench_startup.py --quick   # make bench-quick: 2 rounds, checks that it all runs
 
 The yardstick is ``python -c "import numpy, yaml, rich, typer"``: what any command built on these
 libraries pays before doing anything. Each round runs every command once, in turn, so that the
@@ -104,8 +104,8 @@ def markdown(rows: list[dict], info: dict, rounds: int, mode: str) -> str:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--quick", action="store_true", help="3 rounds after one warm-up: a smoke run (its figures are rough)")
-    parser.add_argument("--rounds", type=int, help="timed rounds (default 41; quick: 3)")
+    parser.add_argument("--quick", action="store_true", help="2 rounds as the environment is: a smoke run that every command runs (rough figures)")
+    parser.add_argument("--rounds", type=int, help="timed rounds (default 41; quick: 2)")
     parser.add_argument("--as-is", action="store_true", help="the environment unchanged (no private byte-code cache)")
     parser.add_argument("--out", type=Path, default=HERE / "results", help="folder for startup.md and startup.json")
     args = parser.parse_args(argv)
@@ -114,20 +114,21 @@ def main(argv=None) -> int:
     from rich.console import Console
     from rich.table import Table
 
-    rounds = args.rounds or (3 if args.quick else 41)
+    rounds = args.rounds or (2 if args.quick else 41)
     env = dict(os.environ)
     cache = None
-    if not args.as_is:
+    as_is = args.as_is or args.quick  # a private cache would first compile numpy & co. from source: seconds
+    if not as_is:
         cache = tempfile.mkdtemp(prefix="rnea-bench-pyc-")
         env.pop("PYTHONDONTWRITEBYTECODE", None)
         env["PYTHONPYCACHEPREFIX"] = cache
     try:
-        samples = measure(commands(rnea_command()), rounds, env, warmup=0 if args.as_is else 1 if args.quick else 2)
+        samples = measure(commands(rnea_command()), rounds, env, warmup=0 if as_is else 2)
     finally:
         if cache:
             shutil.rmtree(cache, ignore_errors=True)
     rows = summarise(samples)
-    mode = "as this environment has it" if args.as_is else "compiled (a private cache, as an installed package)"
+    mode = "as this environment has it" if as_is else "compiled (a private cache, as an installed package)"
 
     console = Console()
     table = Table(title=f"start-up, {rounds} interleaved rounds, byte code {mode}")
@@ -141,7 +142,7 @@ def main(argv=None) -> int:
 
     info = machine() | {"typer": version("typer"), "rich": version("rich")}
     args.out.mkdir(parents=True, exist_ok=True)
-    stem = "startup-as-is" if args.as_is else "startup"
+    stem = "startup-as-is" if as_is else "startup"
     (args.out / f"{stem}.json").write_text(json.dumps({"machine": info, "rounds": rounds, "mode": mode, "rows": rows}, indent=1))
     (args.out / f"{stem}.md").write_text(markdown(rows, info, rounds, mode))
     solve = next(r for r in rows if r["command"] == "rnea solve robots/rrr.yaml")
