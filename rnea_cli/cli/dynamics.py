@@ -156,7 +156,6 @@ def simulate(
     The drift of the conserved energy goes to stderr: T + V for the passive motion (--torque zero),
     the kinetic energy T under gravity compensation (the robot then moves as if without gravity).
     """
-    from .. import output
     from ..simulate import MAX_STEPS, SimulationError, energy_drift, simulate as integrate, trajectory_csv
 
     try:
