@@ -1,7 +1,7 @@
 """Start-up cost of the command line, process start to exit, against issue #5's yardstick.
 
     python bench/bench_startup.py           # make bench: 41 interleaved rounds
-    python bench/bench_startup.py --quick   # make bench-quick: 2 rounds, checks that it all runs
+    python bench/bench_startup.py --quick   # make bench-quick: 2 rounds as the environment is, checks that it all runs
 
 The yardstick is ``python -c "import numpy, yaml, rich, typer"``: what any command built on these
 libraries pays before doing anything. Each round runs every command once, in turn, so that the
@@ -13,7 +13,8 @@ time). This checkout is an editable install and the machine may set PYTHONDONTWR
 which would make every run compile ``rnea_cli`` from source again (~25 ms). So the timed commands
 run with a private PYTHONPYCACHEPREFIX (a temporary folder), warmed by untimed rounds, for
 the yardstick and for rnea alike: both measured as installed. ``--as-is`` times them with the
-environment unchanged instead.
+environment unchanged instead, and so does ``--quick`` (a fresh private cache would first compile
+numpy and the rest from source, which takes seconds).
 """
 
 from __future__ import annotations
